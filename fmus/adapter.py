@@ -1,0 +1,76 @@
+"""Helpers shared by the FMU classes: variable registration, validation
+through slosh.scene, and the translation of Python errors into FMI status.
+
+pythonfmu turns an exception escaping a callback into fmi2Fatal and drops the
+instance, so every callback that can fail goes through `guarded`: the error
+is logged at fmi2Error and do_step answers False, which the FMI layer returns
+as fmi2Discard. An instance whose parameters were refused at
+exitInitializationMode keeps refusing every step, with the same message."""
+
+import math
+import traceback
+
+from pythonfmu import Boolean, Fmi2Causality, Fmi2Variability, Integer, Real, String
+from pythonfmu.enums import Fmi2Status
+
+from fmus.parameters import KINEMATICS
+
+
+def register_parameters(slave, specs):
+    """Register FMU parameters (fixed variability) with their defaults as attributes."""
+    for name, _, default, desc in specs:
+        setattr(slave, name, default)
+        cls = String if isinstance(default, str) else Integer if isinstance(default, int) else Real
+        slave.register_variable(cls(name, causality=Fmi2Causality.parameter,
+                                    variability=Fmi2Variability.fixed, description=desc))
+
+
+def register_outputs(slave, names, descriptions=None, boolean=()):
+    for name in names:
+        setattr(slave, name, True if name in boolean else 0.0)
+        desc = (descriptions or {}).get(name)
+        if name in boolean:
+            var = Boolean(name, causality=Fmi2Causality.output, variability=Fmi2Variability.discrete,
+                          description=desc)
+        else:
+            var = Real(name, causality=Fmi2Causality.output, description=desc)
+        slave.register_variable(var)
+
+
+def register_kinematics(slave, causality):
+    """The nine kinematics of DESIGN section 2 as inputs or outputs (SI units)."""
+    for name in KINEMATICS:
+        setattr(slave, name, 0.0)
+        slave.register_variable(Real(name, causality=causality, description=f"tank {name.replace('_', ' ')}"))
+
+
+def parameter_values(slave, specs) -> dict:
+    return {name: getattr(slave, name) for name, _, _, _ in specs}
+
+
+def log_error(slave, message):
+    slave.log(message, Fmi2Status.error)
+
+
+def guarded(slave, what, fn, *args):
+    """Run fn(*args); on any exception log it at fmi2Error and return False."""
+    if slave._refusal is not None:
+        log_error(slave, slave._refusal)
+        return False
+    try:
+        result = fn(*args)
+        return True if result is None else bool(result)
+    except Exception as exc:  # an FMU must not crash its host
+        log_error(slave, f"{what} failed: {exc}\n{traceback.format_exc(limit=3)}")
+        return False
+
+
+def refuse(slave, message):
+    """Mark the instance unusable (bad parameters): logged now and at every step."""
+    slave._refusal = message
+    log_error(slave, message)
+
+
+def non_finite_inputs(slave):
+    """Names of the kinematics inputs that are NaN or infinite."""
+    return [n for n in KINEMATICS if not math.isfinite(getattr(slave, n))]

@@ -1,0 +1,90 @@
+"""ModalSloshing FMU: the Boussinesq modal system (modal_core) driven by the
+nine tank kinematics; outputs the probe elevations at x/L = 0.95, 0.99, 1,
+the liquid loads and a validity flag (DESIGN section 6). Inputs are held
+over each communication step (FMI 2.0 gives no input derivatives here)."""
+
+from pythonfmu import Fmi2Causality, Fmi2Slave
+from pythonfmu.enums import Fmi2Status
+
+from fmus import adapter
+from modal_core.observe import NOT_FINITE
+from fmus.parameters import (KINEMATICS, LOAD_OUTPUTS, MODAL_PARAMETERS, PROBE_OUTPUTS,
+                             parameter_name)
+
+_DESCRIPTIONS = {
+    "eta_095": "free-surface elevation at x/L = 0.95 [m above still level]",
+    "eta_099": "free-surface elevation at x/L = 0.99 [m above still level]",
+    "eta_100": "free-surface elevation at the right wall x/L = 1 [m above still level]",
+    "force_x": "liquid force on the tank along tank x [N]",
+    "force_y": "liquid force on the tank along tank y [N]",
+    "moment": "liquid moment on the tank about the roll axis, counter-clockwise [N m]",
+    "valid": "true while the state is inside the range of the modal model",
+}
+
+
+class ModalSloshing(Fmi2Slave):
+    author = "slosh"
+    description = "Boussinesq modal sloshing model (Antuono et al., eqs. III.3-III.9)"
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self._refusal = None
+        self._solver = None
+        self._warned = False
+        adapter.register_parameters(self, MODAL_PARAMETERS)
+        adapter.register_kinematics(self, Fmi2Causality.input)
+        adapter.register_outputs(self, tuple(PROBE_OUTPUTS) + LOAD_OUTPUTS + ("valid",),
+                                 _DESCRIPTIONS, boolean=("valid",))
+
+    def exit_initialization_mode(self):
+        from modal_core import ModalConfig, ModalSolver
+        from slosh.scene import SceneError, fluid_from_dict, modal_from_dict, tank_from_dict
+
+        p = adapter.parameter_values(self, MODAL_PARAMETERS)
+        try:
+            tank = tank_from_dict({"length": p["tank_length"], "breadth": p["tank_breadth"],
+                                   "height": p["tank_height"]})
+            fluid = fluid_from_dict({"depth": p["fluid_depth"], "density": p["fluid_density"],
+                                     "viscosity": p["fluid_viscosity"]}, tank)
+            modal = modal_from_dict({"modes": p["modes"], "dt": p["solver_step"],
+                                     "steepness_limit": p["steepness_limit"]})
+            self._solver = ModalSolver(ModalConfig(
+                length=tank.length, breadth=tank.breadth, depth=fluid.depth,
+                viscosity=fluid.viscosity, density=fluid.density, modes=modal.modes, dt=modal.dt,
+                axis=(p["roll_axis_x"], p["roll_axis_y"]), steepness_limit=modal.steepness_limit))
+            self._x = [x * tank.length for x in PROBE_OUTPUTS.values()]
+            self._publish()
+        except SceneError as exc:
+            adapter.refuse(self, f"parameter {parameter_name(MODAL_PARAMETERS, exc.field)}: {exc}")
+        except Exception as exc:
+            adapter.refuse(self, f"ModalSloshing initialisation failed: {exc}")
+
+    def _publish(self):
+        s = self._solver
+        for name, value in zip(PROBE_OUTPUTS, s.elevation(self._x)):
+            setattr(self, name, float(value))
+        for name, value in zip(LOAD_OUTPUTS, s.loads()):
+            setattr(self, name, float(value))
+        v = s.validity()
+        self.valid = v.ok
+        if not v.ok and not self._warned:
+            self._warned = True
+            self.log(f"at t = {s.t:.6g} s the modal state left its range: {v.reason}", Fmi2Status.warning)
+        return v
+
+    def _step(self, t, dt):
+        bad = adapter.non_finite_inputs(self)
+        if bad:
+            adapter.log_error(self, f"non-finite inputs {bad} at t = {t:g} s; step refused, state unchanged")
+            return False
+        saved = self._solver.y.copy()
+        self._solver.advance(t, dt, [getattr(self, n) for n in KINEMATICS])
+        if self._publish().code == NOT_FINITE:
+            self._solver.y[:] = saved
+            self._publish()
+            adapter.log_error(self, f"the modal integration diverged in the step from t = {t:g} s")
+            return False
+        return True
+
+    def do_step(self, current_time, step_size):
+        return adapter.guarded(self, "ModalSloshing.do_step", self._step, current_time, step_size)

@@ -1,0 +1,45 @@
+"""TankMotion FMU: the nine tank kinematics of DESIGN section 2 (sway, heave,
+roll; harmonic or tabulated, with the ramp of eq. III.10) as outputs."""
+
+from pythonfmu import Fmi2Causality, Fmi2Slave
+
+from fmus import adapter
+from fmus.parameters import KINEMATICS, MOTION_PARAMETERS, motion_section, parameter_name
+
+
+class TankMotion(Fmi2Slave):
+    author = "slosh"
+    description = "Tank kinematics (sway, heave, roll) with exact velocities and accelerations"
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self._refusal = None
+        self._motion = None
+        self._start = 0.0
+        adapter.register_parameters(self, MOTION_PARAMETERS)
+        adapter.register_kinematics(self, Fmi2Causality.output)
+
+    def setup_experiment(self, start_time, stop_time=None, tolerance=None):
+        self._start = start_time
+
+    def exit_initialization_mode(self):
+        from motion import Motion
+        from slosh.scene import SceneError, motion_config, motion_from_dict
+
+        try:
+            values = adapter.parameter_values(self, MOTION_PARAMETERS)
+            spec = motion_from_dict(motion_section(values), omega_r=float("nan"),
+                                    default_axis=(self.roll_axis_x, self.roll_axis_y))
+            self._motion = Motion(motion_config(spec))
+            self._publish(self._start)
+        except SceneError as exc:
+            adapter.refuse(self, f"parameter {parameter_name(MOTION_PARAMETERS, exc.field)}: {exc}")
+        except Exception as exc:
+            adapter.refuse(self, f"TankMotion initialisation failed: {exc}")
+
+    def _publish(self, t):
+        for name, value in zip(KINEMATICS, self._motion(t)):
+            setattr(self, name, float(value))
+
+    def do_step(self, current_time, step_size):
+        return adapter.guarded(self, "TankMotion.do_step", self._publish, current_time + step_size)

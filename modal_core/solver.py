@@ -1,0 +1,88 @@
+"""Time integration of the modal system.
+
+`ModalSolver.advance(t, dt, kin)` is the co-simulation entry: the forcing of
+DESIGN section 3 is computed from the kinematics at t and held over [t, t+dt],
+which is sub-stepped by classical RK4 (4th order in the solver step, 1st order
+in dt through the held input). `solve_reference` integrates the same ODEs with
+scipy's DOP853 and the exact forcing F(t), for verification."""
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+from motion import Motion, body_force_at_axis
+from modal_core.coefficients import ModalCoefficients
+from modal_core.config import ModalConfig
+from modal_core.observe import Validity, elevation, liquid_loads, validity_code
+from modal_core.rhs import advance_held, rhs
+
+
+class ModalSolver:
+    """State y = [H, U] of the 2N ODEs, advanced with held forcing."""
+
+    def __init__(self, config: ModalConfig, y0=None):
+        self.config = config
+        self.coefs = ModalCoefficients(config)
+        n = config.modes
+        self.y = np.zeros(2 * n) if y0 is None else np.array(y0, dtype=float)
+        self.t = 0.0
+        self.dt_solver = self.coefs.step()
+        self._scratch = np.zeros((6, 2 * n))
+        self.F = (0.0, -config.g)
+
+    @property
+    def H(self):
+        return self.y[: self.config.modes]
+
+    @property
+    def U(self):
+        return self.y[self.config.modes:]
+
+    def forcing(self, kin):
+        """(F1, F2) at the roll axis for the 9 kinematics (DESIGN section 3)."""
+        return body_force_at_axis(np.asarray(kin, dtype=float), self.config.g)
+
+    def advance(self, t: float, dt: float, kin) -> None:
+        """Advance from t to t + dt with the forcing of kin (at t) held."""
+        F1, F2 = self.forcing(kin)
+        nsub = max(1, int(np.ceil(dt / self.dt_solver - 1e-9)))
+        c = self.coefs
+        advance_held(self.y, dt, nsub, F1, F2, self.config.depth, c.mk, c.M,
+                     c.inv_inertia, c.beta, self._scratch)
+        self.t = t + dt
+        self.F = (F1, F2)
+
+    def elevation(self, x) -> np.ndarray:
+        """eta [m] at x [m]."""
+        return elevation(self.H, self.coefs.k, np.atleast_1d(np.asarray(x, dtype=float)))
+
+    def loads(self, kin=None):
+        """(force_x, force_y, moment) for the forcing of kin (default: last held)."""
+        F2 = self.F[1] if kin is None else self.forcing(kin)[1]
+        return liquid_loads(self.H, F2, self.coefs)
+
+    def validity(self) -> Validity:
+        cfg = self.config
+        code, dmin, slope = validity_code(self.y, cfg.depth, self.coefs.k, cfg.length,
+                                          cfg.steepness_limit, 8 * cfg.modes + 1)
+        return Validity(int(code), float(dmin), float(slope))
+
+
+def solve_reference(config: ModalConfig, motion: Motion, t_eval, rtol=1e-10, atol=1e-13, y0=None):
+    """Integrate the modal ODEs with DOP853 and the exact forcing; return y(t_eval), shape (len, 2N)."""
+    c = ModalCoefficients(config)
+    n = config.modes
+    work = np.zeros(2 * n)
+
+    def f(t, y):
+        F1, F2 = body_force_at_axis(motion(t), config.g)
+        out = np.empty_like(y)
+        rhs(y, F1, F2, config.depth, c.mk, c.M, c.inv_inertia, c.beta, out, work)
+        return out
+
+    t_eval = np.asarray(t_eval, dtype=float)
+    y_init = np.zeros(2 * n) if y0 is None else np.asarray(y0, dtype=float)
+    sol = solve_ivp(f, (t_eval[0], t_eval[-1]), y_init, method="DOP853", t_eval=t_eval,
+                    rtol=rtol, atol=atol, max_step=c.step() * 4)
+    if not sol.success:
+        raise RuntimeError(f"reference integration failed: {sol.message}")
+    return sol.y.T
