@@ -1,0 +1,73 @@
+"""Comparison of probe signals between solvers over a time window.
+
+Amplitude: half the peak-to-peak range in the window [m]. Phase: from a
+least-squares fit of a cos(w t) + b sin(w t) + c at the forcing frequency w,
+reported in forcing periods (b's phase minus a's, wrapped to [-0.5, 0.5)).
+RMS difference: sqrt(mean((b - a)^2)) over the window [m], on the common
+time samples of the co-simulation."""
+
+import itertools
+
+import numpy as np
+
+
+def analysis_window(scene, t_last):
+    """[start, end] of the comparison: after the ramp and over the second half of the run."""
+    start = max(scene.motion.ramp_start + scene.motion.ramp_duration, 0.5 * t_last)
+    return float(min(start, t_last)), float(t_last)
+
+
+def forcing_omega(scene):
+    """Frequency of the first moving degree of freedom [rad/s], or None (still water, tables)."""
+    for dof in ("sway", "heave", "roll"):
+        d = getattr(scene.motion, dof)
+        if d is not None and d.amplitude > 0.0:
+            return d.omega
+    return None
+
+
+def harmonic_fit(t, x, omega):
+    """(amplitude, phase [rad]) of the best fit x ~ A cos(omega t - phase) + c."""
+    basis = np.column_stack([np.cos(omega * t), np.sin(omega * t), np.ones_like(t)])
+    (a, b, _), *_ = np.linalg.lstsq(basis, x, rcond=None)
+    return float(np.hypot(a, b)), float(np.arctan2(b, a))
+
+
+def signal_stats(t, x, omega=None):
+    stats = {"max": float(np.max(x)), "min": float(np.min(x)),
+             "amplitude": float(0.5 * (np.max(x) - np.min(x))), "mean": float(np.mean(x)),
+             "rms": float(np.sqrt(np.mean(x**2)))}
+    if omega is not None:
+        stats["fundamental_amplitude"], stats["fundamental_phase_rad"] = harmonic_fit(t, x, omega)
+    return stats
+
+
+def compare_pair(t, a, b, omega=None):
+    """Differences of signal b against signal a (same samples)."""
+    out = {"amplitude_ratio": float((np.max(b) - np.min(b)) / max(np.max(a) - np.min(a), 1e-300)),
+           "rms_difference": float(np.sqrt(np.mean((b - a) ** 2)))}
+    if omega is not None:
+        _, pa = harmonic_fit(t, a, omega)
+        _, pb = harmonic_fit(t, b, omega)
+        out["phase_difference_periods"] = float(((pb - pa) / (2 * np.pi) + 0.5) % 1.0 - 0.5)
+    return out
+
+
+def compare_run(scene, result, probes=("eta_095", "eta_099", "eta_100")) -> dict:
+    t = result.time
+    w0, w1 = analysis_window(scene, float(t[-1]) if t.size else 0.0)
+    sel = (t >= w0) & (t <= w1)
+    omega = forcing_omega(scene)
+    solvers = [s for s in scene.run.solvers if f"{s}.{probes[0]}" in result.columns]
+    report = {"scene": scene.name, "completed": result.completed, "message": result.message,
+              "window_s": [w0, w1], "forcing_omega_rad_s": omega, "probes": {}, "pairs": []}
+    if sel.sum() < 2:
+        return report
+    ts = t[sel]
+    for p in probes:
+        report["probes"][p] = {s: signal_stats(ts, result.signal(f"{s}.{p}")[sel], omega) for s in solvers}
+    for a, b in itertools.combinations(solvers, 2):
+        for p in probes:
+            d = compare_pair(ts, result.signal(f"{a}.{p}")[sel], result.signal(f"{b}.{p}")[sel], omega)
+            report["pairs"].append({"a": a, "b": b, "probe": p, **d})
+    return report

@@ -1,0 +1,24 @@
+"""The main job of a scene: build the FMUs it needs, co-simulate, compare the
+probe signals, write signals.csv, comparison.json and the plots."""
+
+import json
+from pathlib import Path
+
+from fmus.build import build_fmus
+from fmus.compare import compare_run
+from fmus.master import SOLVER_FMUS, check_solvers_available, cosimulate
+
+
+def run_scene(scene, out_dir, t_end=None) -> dict:
+    check_solvers_available(scene.run.solvers)
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    fmus = build_fmus(out / "fmus", ["TankMotion"] + [SOLVER_FMUS[s][0] for s in scene.run.solvers])
+    result = cosimulate(scene, fmus, signals_csv=out / "signals.csv", t_end=t_end)
+    report = compare_run(scene, result)
+    (out / "comparison.json").write_text(json.dumps(report, indent=2))
+    files = {"signals": out / "signals.csv", "comparison": out / "comparison.json"}
+    if scene.plots and len(result.rows) > 1:
+        from fmus.plots import plot_run
+        files["plots"] = plot_run(scene, result, out)
+    return {"result": result, "report": report, "files": files}

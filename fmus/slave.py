@@ -1,0 +1,96 @@
+"""A thin wrapper over fmpy's FMU2Slave: variables by name, FMU log messages
+collected, and every FMI status checked in one place."""
+
+from ctypes import byref
+
+from fmpy import extract, read_model_description
+from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import (FMU2Slave, calloc, fmi2CallbackAllocateMemoryTYPE,
+                       fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE,
+                       free)
+
+_LABELS = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
+
+
+class FmuStepRefused(RuntimeError):
+    """An FMU answered a call with fmi2Discard, fmi2Error or fmi2Fatal."""
+
+
+class Slave:
+    """One FMU instance. `messages` keeps what the FMU logged, newest last."""
+
+    def __init__(self, fmu_path, instance_name: str):
+        self.name = instance_name
+        self.description = read_model_description(str(fmu_path))
+        self.unzip_dir = extract(str(fmu_path))
+        self.variables = {v.name: v for v in self.description.modelVariables}
+        self.outputs = [v.name for v in self.description.modelVariables if v.causality == "output"]
+        self.messages = []
+        self._callbacks = fmi2CallbackFunctions()
+        self._callbacks.logger = fmi2CallbackLoggerTYPE(self._log)
+        self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+        self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+        try:
+            from fmpy.logging import addLoggerProxy
+            addLoggerProxy(byref(self._callbacks))
+        except Exception:  # older fmpy: messages arrive unformatted
+            pass
+        self.fmu = FMU2Slave(guid=self.description.guid, unzipDirectory=self.unzip_dir,
+                             modelIdentifier=self.description.coSimulation.modelIdentifier,
+                             instanceName=instance_name)
+        self.fmu.instantiate(callbacks=self._callbacks, loggingOn=False)
+
+    def _log(self, env, name, status, category, message):
+        self.messages.append((_LABELS[status] if 0 <= status < 6 else str(status),
+                              message.decode("utf-8", "replace")))
+
+    def last_message(self) -> str:
+        return self.messages[-1][1] if self.messages else "(the FMU logged nothing)"
+
+    def _call(self, what, fn, *args):
+        try:
+            return fn(*args)
+        except FMICallException as exc:
+            raise FmuStepRefused(f"{self.name}: {what} refused ({exc}); FMU says: {self.last_message()}") from None
+
+    def set(self, values: dict) -> None:
+        """Set variables by name, dispatching on their FMI type."""
+        by_type = {}
+        for name, value in values.items():
+            v = self.variables.get(name)
+            if v is None:
+                raise KeyError(f"{self.name} has no variable {name!r}")
+            by_type.setdefault(v.type, ([], []))
+            by_type[v.type][0].append(v.valueReference)
+            by_type[v.type][1].append(value)
+        setters = {"Real": self.fmu.setReal, "Integer": self.fmu.setInteger,
+                   "Boolean": self.fmu.setBoolean, "String": self.fmu.setString}
+        for typ, (vrs, vals) in by_type.items():
+            if typ == "String":
+                vals = [str(x) for x in vals]
+            self._call(f"set {typ}", setters[typ], vrs, vals)
+
+    def get(self, names) -> list:
+        out = []
+        for name in names:
+            v = self.variables[name]
+            getter = {"Real": self.fmu.getReal, "Integer": self.fmu.getInteger,
+                      "Boolean": self.fmu.getBoolean}[v.type]
+            out.append(float(self._call(f"get {name}", getter, [v.valueReference])[0]))
+        return out
+
+    def initialize(self, start_time: float, stop_time: float, parameters: dict) -> None:
+        self._call("setupExperiment", self.fmu.setupExperiment, None, start_time, stop_time)
+        self.set(parameters)
+        self._call("enterInitializationMode", self.fmu.enterInitializationMode)
+        self._call("exitInitializationMode", self.fmu.exitInitializationMode)
+
+    def step(self, t: float, dt: float) -> None:
+        self._call(f"doStep at t = {t:g} s", self.fmu.doStep, t, dt)
+
+    def close(self) -> None:
+        try:
+            self.fmu.terminate()
+        except FMICallException:
+            pass
+        self.fmu.freeInstance()

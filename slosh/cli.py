@@ -1,0 +1,136 @@
+"""The `slosh` command line: parses, then calls library functions. Heavy
+imports (numba, fmpy, matplotlib) are made lazily inside each command."""
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+
+def _scene(args):
+    from slosh.scene import load_scene
+
+    overrides = list(getattr(args, "set", None) or [])
+    if getattr(args, "solvers", None):
+        overrides.append("run.solvers=" + json.dumps(args.solvers.split(",")))
+    if getattr(args, "t_end", None) is not None:
+        overrides.append(f"run.t_end={args.t_end!r}")
+    return load_scene(args.scene, overrides)
+
+
+def cmd_scenes(args):
+    from slosh.scene import BUILTIN, read_raw
+
+    for name in BUILTIN:
+        raw, _ = read_raw(name)
+        print(f"{name:10s} {raw.get('description', '')}")
+
+
+def cmd_show(args):
+    scene = _scene(args)
+    d = scene.to_dict()
+    d["omega_r"] = scene.omega_r
+    print(json.dumps(d, indent=2))
+
+
+def cmd_build(args):
+    from fmus.build import build_fmus
+
+    for name, path in build_fmus(args.out).items():
+        print(f"{name}: {path}")
+
+
+def cmd_run(args):
+    from fmus.pipeline import run_scene
+
+    scene = _scene(args)
+    t0 = time.perf_counter()
+    res = run_scene(scene, args.out)
+    r = res["result"]
+    print(f"{scene.name}: {'completed' if r.completed else 'STOPPED'} at t = {r.time[-1]:.6g} s "
+          f"in {time.perf_counter() - t0:.1f} s wall")
+    if not r.completed:
+        print(f"  reason: {r.message}")
+    for key, path in res["files"].items():
+        for p in (path if isinstance(path, list) else [path]):
+            print(f"  {key}: {p}")
+    return 0 if r.completed else 1
+
+
+def cmd_rao(args):
+    from fmus.rao import parse_range, sweep
+
+    if args.solver != "modal":
+        raise ValueError(f"--solver {args.solver}: only 'modal' sweeps are available in this version")
+    scene = _scene(args)
+    ratios = parse_range(args.omega_ratio)
+    t0 = time.perf_counter()
+    rows = sweep(scene, ratios, args.direction, args.out, args.periods, args.window)
+    print(f"{len(rows)} points ({len(ratios)} frequencies, direction {args.direction}, "
+          f"{args.periods} periods each) in {time.perf_counter() - t0:.1f} s; "
+          f"wrote {Path(args.out) / 'rao.csv'}")
+    bad = [r for r in rows if not r["valid"]]
+    if bad:
+        print(f"  {len(bad)} point(s) left the range of the modal model (valid = 0 in rao.csv)")
+
+
+def cmd_demo(args):
+    args.scene, args.set, args.solvers, args.t_end = "lr1", [], None, None
+    code = cmd_run(args)
+    print(f"demo plots are in {Path(args.out).resolve()}")
+    return code
+
+
+def build_parser():
+    p = argparse.ArgumentParser(prog="slosh", description="Sloshing in ship tanks: scenes, FMUs, co-simulation")
+    sub = p.add_subparsers(dest="command", required=True)
+    sub.add_parser("scenes", help="list the built-in scenes").set_defaults(fn=cmd_scenes)
+
+    def scene_args(q):
+        q.add_argument("scene", help="built-in scene name or path to a TOML file")
+        q.add_argument("--set", action="append", metavar="KEY.PATH=VALUE", help="override a scene field")
+
+    q = sub.add_parser("show", help="print the resolved scene")
+    scene_args(q)
+    q.set_defaults(fn=cmd_show)
+    q = sub.add_parser("build-fmus", help="write the FMUs")
+    q.add_argument("--out", default="fmus_out")
+    q.set_defaults(fn=cmd_build)
+    q = sub.add_parser("run", help="co-simulate a scene through the FMUs")
+    scene_args(q)
+    q.add_argument("--solvers", help="comma-separated, e.g. modal,sph")
+    q.add_argument("--t-end", type=float)
+    q.add_argument("--out", default="out/run")
+    q.set_defaults(fn=cmd_run)
+    q = sub.add_parser("rao", help="frequency sweep (response amplitude operator)")
+    scene_args(q)
+    q.add_argument("--solver", default="modal")
+    q.add_argument("--omega-ratio", required=True, metavar="START:STOP:STEP")
+    q.add_argument("--direction", default="up", choices=("up", "down", "both", "none"))
+    q.add_argument("--periods", type=int, default=100, help="forcing periods per frequency")
+    q.add_argument("--window", type=int, default=10, help="last periods over which extremes are taken")
+    q.add_argument("--out", default="out/rao")
+    q.set_defaults(fn=cmd_rao)
+    q = sub.add_parser("demo", help="the main job on the default scene (lr1 near resonance)")
+    q.add_argument("--out", default="out/demo")
+    q.set_defaults(fn=cmd_demo)
+    return p
+
+
+def main(argv=None):
+    from slosh.scene import SceneError
+
+    args = build_parser().parse_args(argv)
+    try:
+        return args.fn(args) or 0
+    except (SceneError, ValueError) as exc:
+        print(f"slosh: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("slosh: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
