@@ -1,0 +1,10 @@
+import numpy as np
+import pytest
+
+LR1 = dict(length=1.175, breadth=0.12, depth=0.06, viscosity=0.94e-6)  # DESIGN section 7
+LR2 = dict(length=1.175, breadth=0.12, depth=0.115, viscosity=0.94e-6)
+
+
+@pytest.fixture
+def rng():
+    return np.random.default_rng(20261212)
