@@ -10,6 +10,26 @@ from fmpy.fmi2 import (FMU2Slave, calloc, fmi2CallbackAllocateMemoryTYPE,
                        free)
 
 _LABELS = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
+_INSTANCES = {}  # instance name -> Slave: fmpy's logger proxy keeps one callback per process
+
+
+def _dispatch_log(env, name, status, category, message):
+    slave = _INSTANCES.get(name.decode("utf-8", "replace"))
+    if slave is not None:
+        slave.messages.append((_LABELS[status] if 0 <= status < 6 else str(status),
+                               message.decode("utf-8", "replace")))
+
+
+_CALLBACKS = fmi2CallbackFunctions()
+_CALLBACKS.logger = fmi2CallbackLoggerTYPE(_dispatch_log)
+_CALLBACKS.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
+_CALLBACKS.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
+try:
+    from fmpy.logging import addLoggerProxy
+
+    addLoggerProxy(byref(_CALLBACKS))
+except ImportError:  # older fmpy: messages arrive unformatted
+    pass
 
 
 class FmuStepRefused(RuntimeError):
@@ -26,23 +46,11 @@ class Slave:
         self.variables = {v.name: v for v in self.description.modelVariables}
         self.outputs = [v.name for v in self.description.modelVariables if v.causality == "output"]
         self.messages = []
-        self._callbacks = fmi2CallbackFunctions()
-        self._callbacks.logger = fmi2CallbackLoggerTYPE(self._log)
-        self._callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
-        self._callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-        try:
-            from fmpy.logging import addLoggerProxy
-            addLoggerProxy(byref(self._callbacks))
-        except Exception:  # older fmpy: messages arrive unformatted
-            pass
+        _INSTANCES[instance_name] = self
         self.fmu = FMU2Slave(guid=self.description.guid, unzipDirectory=self.unzip_dir,
                              modelIdentifier=self.description.coSimulation.modelIdentifier,
                              instanceName=instance_name)
-        self.fmu.instantiate(callbacks=self._callbacks, loggingOn=False)
-
-    def _log(self, env, name, status, category, message):
-        self.messages.append((_LABELS[status] if 0 <= status < 6 else str(status),
-                              message.decode("utf-8", "replace")))
+        self.fmu.instantiate(callbacks=_CALLBACKS, loggingOn=True)
 
     def last_message(self) -> str:
         return self.messages[-1][1] if self.messages else "(the FMU logged nothing)"
@@ -94,3 +102,5 @@ class Slave:
         except FMICallException:
             pass
         self.fmu.freeInstance()
+        if _INSTANCES.get(self.name) is self:
+            del _INSTANCES[self.name]

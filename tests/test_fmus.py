@@ -1,0 +1,128 @@
+"""fmus/: build, validate and co-simulate the FMUs through fmpy (integration)."""
+
+import numpy as np
+import pytest
+from fmpy.validation import validate_fmu
+
+from fmus.build import build_fmus
+from fmus.master import cosimulate
+from fmus.parameters import KINEMATICS, modal_values, motion_values
+from fmus.slave import FmuStepRefused, Slave
+from modal_core import ModalSolver, solve_reference
+from slosh.scene import load_scene
+
+pytestmark = pytest.mark.integration
+
+
+@pytest.fixture(scope="session")
+def fmus(tmp_path_factory):
+    return build_fmus(tmp_path_factory.mktemp("fmus"))
+
+
+def test_both_fmus_validate(fmus):
+    for name, path in fmus.items():
+        problems = validate_fmu(str(path))
+        print("MEASURED fmpy validate", name, problems)
+        assert problems == [], (name, problems)
+
+
+def direct_modal(scene):
+    """The modal solver driven from motion/ with the master's held inputs."""
+    motion = scene.motion_config()
+    from motion import Motion
+    m = Motion(motion)
+    s = ModalSolver(scene.modal_config())
+    dt, n = scene.run.comm_step, int(round(scene.run.t_end / scene.run.comm_step))
+    x = [p * scene.tank.length for p in (0.95, 0.99, 1.0)]
+    out = [s.elevation(x)]
+    for k in range(n):
+        s.advance(k * dt, dt, m(k * dt))
+        out.append(s.elevation(x))
+    return np.array(out)
+
+
+def test_fmus_equal_the_direct_solver_when_steps_coincide(fmus):
+    """With the communication step equal to the solver step, the FMU route and the
+    direct route do the same arithmetic: agreement to 1e-9 m (issue tolerance)."""
+    scene = load_scene("general2d", ["run.t_end=6.0", "run.comm_step=0.01", "modal.dt=0.01", "modal.modes=16"])
+    r = cosimulate(scene, fmus)
+    assert r.completed, r.message
+    fmu = np.column_stack([r.signal(f"modal.{p}") for p in ("eta_095", "eta_099", "eta_100")])
+    ref = direct_modal(scene)
+    err = np.abs(fmu - ref).max()
+    print(f"MEASURED fmu vs direct max|d eta| = {err:.3g} m over {len(ref)} samples")
+    assert fmu.shape == ref.shape
+    assert err < 1e-9
+
+
+def test_communication_step_converges_at_first_order(fmus):
+    """Inputs held over a communication step H (zero-order hold) make the error
+    O(H); against DOP853 with the exact forcing, over four halvings the
+    observed order must be >= 0.9."""
+    base = ["run.t_end=4.0", "modal.dt=0.0025", "modal.modes=16", "motion.sway.omega_ratio=0.9"]
+    scene = load_scene("lr1", base)
+    from motion import Motion
+    t_check = 4.0
+    ref = solve_reference(scene.modal_config(), Motion(scene.motion_config()), [0.0, t_check])[-1]
+    solver = ModalSolver(scene.modal_config(), ref)
+    ref_eta = solver.elevation([0.95 * scene.tank.length])[0]
+    errs = []
+    steps = (0.08, 0.04, 0.02, 0.01)
+    for H in steps:
+        r = cosimulate(load_scene("lr1", base + [f"run.comm_step={H}"]), fmus)
+        errs.append(abs(r.signal("modal.eta_095")[-1] - ref_eta))
+    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    print("MEASURED comm-step errors", dict(zip(steps, errs)), "orders", orders)
+    assert np.all(orders > 0.9)
+
+
+def test_bad_parameter_is_refused_with_its_name_and_the_host_survives(fmus):
+    scene = load_scene("lr1")
+    sl = Slave(fmus["ModalSloshing"], "modal")
+    params = modal_values(scene)
+    params["fluid_depth"] = 0.5  # above tank_height = 0.3
+    sl.initialize(0.0, 1.0, params)
+    with pytest.raises(FmuStepRefused) as exc:
+        sl.step(0.0, 0.01)
+    assert "fluid_depth" in str(exc.value) and "tank.height" in str(exc.value)
+    assert any(level == "ERROR" and "fluid_depth" in msg for level, msg in sl.messages)
+    sl.close()
+    # the host process goes on: a fresh, valid instance still runs
+    ok = Slave(fmus["ModalSloshing"], "modal2")
+    ok.initialize(0.0, 1.0, modal_values(scene))
+    ok.step(0.0, 0.01)
+    ok.close()
+
+
+def test_non_finite_input_is_discarded_and_the_state_is_kept(fmus):
+    scene = load_scene("lr1")
+    sl = Slave(fmus["ModalSloshing"], "modal")
+    mo = Slave(fmus["TankMotion"], "motion")
+    sl.initialize(0.0, 10.0, modal_values(scene))
+    mo.initialize(0.0, 10.0, motion_values(scene))
+    for k in range(300):
+        sl.set(dict(zip(KINEMATICS, mo.get(KINEMATICS))))
+        sl.step(k * 0.01, 0.01)
+        mo.step(k * 0.01, 0.01)
+    before = sl.get(sl.outputs)
+    kin = dict(zip(KINEMATICS, mo.get(KINEMATICS)))
+    sl.set({**kin, "sway_acc": float("nan")})
+    with pytest.raises(FmuStepRefused) as exc:
+        sl.step(3.0, 0.01)
+    assert "non-finite" in str(exc.value) and "sway_acc" in str(exc.value)
+    assert sl.get(sl.outputs) == before
+    sl.set(kin)
+    sl.step(3.0, 0.01)  # recovers with the same state
+    sl.close()
+    mo.close()
+
+
+def test_master_keeps_what_it_computed_when_a_step_is_refused(fmus, tmp_path):
+    """A scene that makes the modal state diverge: the run stops cleanly and the
+    rows up to the refusal are on disk."""
+    scene = load_scene("lr1", ["run.t_end=20.0", "run.comm_step=0.5", "modal.dt=0.5", "modal.modes=64"])  # RK4 unstable: w_N dt ~ 11 > 2.8
+    csv = tmp_path / "signals.csv"
+    r = cosimulate(scene, fmus, signals_csv=csv)
+    assert not r.completed and "diverged" in r.message
+    lines = csv.read_text().strip().splitlines()
+    assert len(lines) - 1 == len(r.rows) >= 2
