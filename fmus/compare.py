@@ -12,9 +12,11 @@ import numpy as np
 
 
 def analysis_window(scene, t_last):
-    """[start, end] of the comparison: after the ramp and over the second half of the run."""
-    start = max(scene.motion.ramp_start + scene.motion.ramp_duration, 0.5 * t_last)
-    return float(min(start, t_last)), float(t_last)
+    """[start, end] of the comparison: the second half of the run, and after the
+    ramp when the ramp ends before the last quarter."""
+    ramp_end = scene.motion.ramp_start + scene.motion.ramp_duration
+    start = max(ramp_end, 0.5 * t_last) if ramp_end < 0.75 * t_last else 0.5 * t_last
+    return float(start), float(t_last)
 
 
 def forcing_omega(scene):

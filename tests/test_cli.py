@@ -1,0 +1,64 @@
+"""The slosh CLI: contract of each command (the FMU runs are integration tests)."""
+
+import csv
+import json
+import subprocess
+import sys
+
+import pytest
+
+from slosh.cli import main
+
+
+def test_scenes_and_show(capsys):
+    assert main(["scenes"]) == 0
+    out = capsys.readouterr().out
+    for name in ("lr1", "lr2", "general2d", "insean", "still"):
+        assert name in out
+    assert main(["show", "lr1", "--set", "motion.sway.omega_ratio=0.9"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["motion"]["sway"]["omega"] == pytest.approx(0.9 * d["omega_r"])
+
+
+def test_bad_scene_exits_2_with_one_clear_line():
+    p = subprocess.run([sys.executable, "-m", "slosh.cli", "show", "lr1", "--set", "fluid.depth=-1"],
+                       capture_output=True, text=True)
+    assert p.returncode == 2
+    assert "Traceback" not in p.stderr
+    assert p.stderr.strip() == "slosh: error: fluid.depth: = -1 is out of range: allowed in (0, tank.height = 0.3) m"
+
+
+@pytest.mark.integration
+def test_run_writes_signals_comparison_and_plots(tmp_path):
+    assert main(["run", "lr1", "--t-end", "3", "--out", str(tmp_path)]) == 0
+    rows = list(csv.reader(open(tmp_path / "signals.csv")))
+    assert rows[0][0] == "time" and "modal.eta_095" in rows[0] and "motion.sway_acc" in rows[0]
+    assert len(rows) == 1 + 301
+    rep = json.loads((tmp_path / "comparison.json").read_text())
+    assert rep["completed"] and "modal" in rep["probes"]["eta_100"]
+    for png in ("probes.png", "motion.png", "loads.png"):
+        assert (tmp_path / png).stat().st_size > 1000
+
+
+def test_sph_is_refused_before_any_computation(tmp_path, capsys):
+    assert main(["run", "lr1", "--solvers", "modal,sph", "--out", str(tmp_path)]) == 2
+    assert "sph" in capsys.readouterr().err
+    assert not (tmp_path / "signals.csv").exists()
+
+
+def test_rao_contract(tmp_path):
+    assert main(["rao", "lr1", "--solver", "modal", "--omega-ratio", "0.9:1.0:0.05", "--direction", "both",
+                 "--periods", "10", "--window", "2", "--out", str(tmp_path)]) == 0
+    rows = list(csv.DictReader(open(tmp_path / "rao.csv")))
+    assert list(rows[0])[:6] == ["omega_ratio", "direction", "eta_095_max", "eta_099_max", "eta_100_max", "eta_100_min"]
+    assert sorted((r["direction"], float(r["omega_ratio"])) for r in rows) == [
+        ("down", 0.9), ("down", 0.95), ("down", 1.0), ("up", 0.9), ("up", 0.95), ("up", 1.0)]
+    for r in rows:
+        assert float(r["eta_100_max"]) > 0 > float(r["eta_100_min"])
+    assert (tmp_path / "rao.png").exists()
+
+
+@pytest.mark.parametrize("args", [["--omega-ratio", "1:0.5:0.1"], ["--omega-ratio", "abc"],
+                                  ["--omega-ratio", "0.9:1:0.1", "--periods", "5", "--window", "6"]])
+def test_rao_bad_arguments(args, tmp_path):
+    assert main(["rao", "lr1", *args, "--out", str(tmp_path)]) == 2

@@ -1,0 +1,75 @@
+"""slosh.scene: built-in scenes and validation before any computation."""
+
+import math
+
+import pytest
+
+from slosh.scene import BUILTIN, SceneError, load_scene, read_raw, scene_from_dict
+
+
+@pytest.mark.parametrize("name", BUILTIN)
+def test_builtin_scenes_load(name):
+    s = load_scene(name)
+    assert s.name == name
+    assert 0 < s.fluid.depth < s.tank.height
+    assert s.run.comm_step <= s.run.t_end
+
+
+def test_lr1_resolves_omega_ratio_to_the_potential_flow_frequency():
+    s = load_scene("lr1", ["motion.sway.omega_ratio=0.8"])
+    k = math.pi / 1.175
+    assert s.omega_r == pytest.approx(math.sqrt(9.81 * k * math.tanh(k * 0.06)), rel=1e-14)
+    assert s.motion.sway.omega == pytest.approx(0.8 * s.omega_r, rel=1e-14)
+
+
+BAD = [
+    (["tank.length=0"], "tank.length", "(0, inf)"),
+    (["tank.breadth=-0.1"], "tank.breadth", "(0, inf)"),
+    (["fluid.depth=0.3"], "fluid.depth", "tank.height"),
+    (["fluid.depth=nan"], "fluid.depth", "finite"),
+    (["fluid.depth=inf"], "fluid.depth", "finite"),
+    (["motion.sway.omega_ratio=0"], "motion.sway.omega_ratio", "(0, inf)"),
+    (["motion.sway.omega_ratio=-2"], "motion.sway.omega_ratio", "(0, inf)"),
+    (["motion.sway.omega=2.0"], "motion.sway.omega", "exactly one"),
+    (["modal.modes=0"], "modal.modes", "[1, 512]"),
+    (["modal.modes=2.5"], "modal.modes", "integer"),
+    (["run.comm_step=100"], "run.comm_step", "run.t_end"),
+    (["run.solvers=['fem']"], "run.solvers", "modal"),
+    (["fluid.colour='blue'"], "fluid.colour", "unknown key"),
+    (["motion.roll.amplitude=2.0", "motion.roll.omega=1.0"], "motion.roll.amplitude", "pi/2"),
+    (["sph.resolution=1"], "sph.resolution", "[2, 400]"),
+    (["motion.ramp.duration=-1"], "motion.ramp.duration", "[0, inf)"),
+]
+
+
+@pytest.mark.parametrize("overrides,field,allowed", BAD)
+def test_bad_input_names_the_field_and_its_range(overrides, field, allowed):
+    with pytest.raises(SceneError) as exc:
+        load_scene("lr1", overrides)
+    assert exc.value.field == field
+    assert allowed in str(exc.value)
+
+
+def test_missing_required_field():
+    raw, base = read_raw("lr1")
+    del raw["tank"]["height"]
+    with pytest.raises(SceneError, match=r"tank\.height: missing"):
+        scene_from_dict(raw, base)
+    raw, base = read_raw("lr1")
+    del raw["run"]
+    with pytest.raises(SceneError, match=r"^run: missing"):
+        scene_from_dict(raw, base)
+
+
+def test_motion_table_scene(tmp_path):
+    t = [i * 0.1 for i in range(101)]
+    (tmp_path / "m.csv").write_text("t,x,y,theta\n" + "".join(f"{x},{0.01 * math.sin(2 * x)},0,0\n" for x in t))
+    raw, _ = read_raw("lr1")
+    del raw["motion"]
+    raw["motion"] = {"table": "m.csv"}
+    raw["run"]["t_end"] = 10.0
+    s = scene_from_dict(raw, tmp_path)
+    assert s.motion_config().table.time[-1] == pytest.approx(10.0)
+    raw["run"]["t_end"] = 11.0
+    with pytest.raises(SceneError, match="beyond the end of the motion table"):
+        scene_from_dict(raw, tmp_path)
