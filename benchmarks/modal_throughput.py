@@ -1,0 +1,46 @@
+"""Modal solver cost: RK4 step time against N, and the 26-frequency lr1 sweep.
+
+Writes benchmarks/results/modal_throughput.json. Not a test: figures only."""
+
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from fmus.rao import parse_range, sweep
+from modal_core import ModalConfig, ModalSolver
+from slosh.scene import load_scene
+
+
+def step_cost(n_modes, repeats=2000):
+    s = ModalSolver(ModalConfig(length=1.175, breadth=0.12, depth=0.06, modes=n_modes, dt=0.01))
+    kin = np.zeros(9)
+    kin[2] = 0.1
+    s.advance(0.0, 0.01, kin)  # compile / warm up
+    t0 = time.perf_counter()
+    for i in range(repeats):
+        s.advance(i * 0.01, 0.01, kin)
+    return (time.perf_counter() - t0) / repeats
+
+
+def main():
+    out = {"rk4_step_seconds": {}}
+    for n in (4, 8, 16, 32, 64, 128):
+        out["rk4_step_seconds"][n] = step_cost(n)
+        print(f"N = {n:4d}: {out['rk4_step_seconds'][n] * 1e6:8.1f} us per RK4 step (Python call included)")
+    scene = load_scene("lr1")
+    sweep(scene, parse_range("0.8:0.8:0.1"), "up", "/tmp/slosh_bench_rao", 2, 1)  # warm up
+    t0 = time.perf_counter()
+    sweep(scene, parse_range("0.8:1.3:0.02"), "both", "/tmp/slosh_bench_rao", 100, 10)
+    out["rao_lr1_26_frequencies_both_branches_100_periods_seconds"] = time.perf_counter() - t0
+    print(f"rao lr1, 26 frequencies x 2 branches x 100 periods: "
+          f"{out['rao_lr1_26_frequencies_both_branches_100_periods_seconds']:.2f} s")
+    path = Path(__file__).parent / "results" / "modal_throughput.json"
+    path.parent.mkdir(exist_ok=True)
+    path.write_text(json.dumps(out, indent=2))
+    print(f"wrote {path}")
+
+
+if __name__ == "__main__":
+    main()
