@@ -10,42 +10,38 @@ import matplotlib.pyplot as plt  # noqa: E402
 PROBE_LABELS = {"eta_095": "x/L = 0.95", "eta_099": "x/L = 0.99", "eta_100": "x/L = 1"}
 
 
+def _panels(t, panels, title, path):
+    """One figure of stacked panels; panels: [(ylabel, [(label, y), ...]), ...]."""
+    fig, axes = plt.subplots(len(panels), 1, sharex=True, figsize=(9, 2.3 * len(panels)))
+    for ax, (ylabel, curves) in zip(axes, panels):
+        for label, y in curves:
+            ax.plot(t, y, label=label, lw=0.9)
+        ax.set_ylabel(ylabel)
+        ax.grid(alpha=0.3)
+    if any(label for _, curves in panels for label, _ in curves):
+        axes[0].legend(loc="upper right")
+    axes[0].set_title(title)
+    axes[-1].set_xlabel("t [s]")
+    return _save(fig, path)
+
+
 def plot_run(scene, result, out_dir) -> list:
     out_dir = Path(out_dir)
     t = result.time
     solvers = [s for s in scene.run.solvers if f"{s}.eta_095" in result.columns]
-    files = []
-    fig, axes = plt.subplots(len(PROBE_LABELS), 1, sharex=True, figsize=(9, 7))
-    for ax, (p, label) in zip(axes, PROBE_LABELS.items()):
-        for s in solvers:
-            ax.plot(t, result.signal(f"{s}.{p}") / scene.fluid.depth, label=s, lw=0.9)
-        ax.set_ylabel(f"eta/h, {label}")
-        ax.grid(alpha=0.3)
-    axes[0].legend(loc="upper right")
-    axes[0].set_title(f"{scene.name}: free-surface elevation at the probes (h = {scene.fluid.depth:g} m)")
-    axes[-1].set_xlabel("t [s]")
-    files.append(_save(fig, out_dir / "probes.png"))
-
-    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(9, 6))
-    for ax, (q, unit) in zip(axes, (("sway", "m"), ("heave", "m"), ("roll", "rad"))):
-        ax.plot(t, result.signal(f"motion.{q}"), color="k", lw=0.9)
-        ax.set_ylabel(f"{q} [{unit}]")
-        ax.grid(alpha=0.3)
-    axes[0].set_title(f"{scene.name}: tank motion")
-    axes[-1].set_xlabel("t [s]")
-    files.append(_save(fig, out_dir / "motion.png"))
-
-    fig, axes = plt.subplots(3, 1, sharex=True, figsize=(9, 6))
-    for ax, (q, unit) in zip(axes, (("force_x", "N"), ("force_y", "N"), ("moment", "N m"))):
-        for s in solvers:
-            ax.plot(t, result.signal(f"{s}.{q}"), label=s, lw=0.9)
-        ax.set_ylabel(f"{q} [{unit}]")
-        ax.grid(alpha=0.3)
-    axes[0].legend(loc="upper right")
-    axes[0].set_title(f"{scene.name}: liquid loads on the tank (tank axes)")
-    axes[-1].set_xlabel("t [s]")
-    files.append(_save(fig, out_dir / "loads.png"))
-    return files
+    h = scene.fluid.depth
+    probes = [(f"eta/h, {label}", [(s, result.signal(f"{s}.{p}") / h) for s in solvers])
+              for p, label in PROBE_LABELS.items()]
+    motion = [(f"{q} [{unit}]", [("", result.signal(f"motion.{q}"))])
+              for q, unit in (("sway", "m"), ("heave", "m"), ("roll", "rad"))]
+    loads = [(f"{q} [{unit}]", [(s, result.signal(f"{s}.{q}")) for s in solvers])
+             for q, unit in (("force_x", "N"), ("force_y", "N"), ("moment", "N m"))]
+    return [
+        _panels(t, probes, f"{scene.name}: free-surface elevation at the probes (h = {h:g} m)",
+                out_dir / "probes.png"),
+        _panels(t, motion, f"{scene.name}: tank motion", out_dir / "motion.png"),
+        _panels(t, loads, f"{scene.name}: liquid loads on the tank (tank axes)", out_dir / "loads.png"),
+    ]
 
 
 def plot_rao(scene, rows, out_path, solver="modal") -> Path:
