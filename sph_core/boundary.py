@@ -1,0 +1,112 @@
+"""Fixed ghost particles (Marrone et al. 2011; DESIGN section 5).
+
+Each ghost takes its values from its mirror point inside the tank, where
+pressure, its gradient and the velocity are interpolated from the fluid
+particles by first-order moving least squares (Shepard's zeroth order where
+the MLS matrix is ill-conditioned). A ghost's volume is the lattice volume
+times the fluid fraction at its mirror point (Shepard sum over kappa, the
+kernel mass inside the tank there), so that the ghosts are a mirror image of
+the fluid's occupancy: ghosts above the free surface are absent instead of
+completing the kernel of the surface particles on one side only, which would
+push the liquid down along the walls.
+Then, with f the body force at the wall and n the outward normal:
+  - free slip: the velocity component normal to the wall is reversed
+    (both components in a corner), the tangential one kept;
+  - Neumann dp/dn = rho f.n: p_ghost = p_mirror + rho_mirror f.(r_ghost - r_mirror),
+    and the normal component of grad p is rho f.n (used by the density
+    diffusion as the ghost's renormalized gradient, grad rho = grad p/c0^2)."""
+
+import numba as nb
+import numpy as np
+
+from sph_core.eos import density
+
+DRY = 0.05            # mirror points with a fluid fraction below 5% are dry
+MLS_CONDITION = 1e-3  # det(A)/(A00 A11 A22) below this: fall back to Shepard
+
+
+@nb.njit(cache=True, inline="always")
+def _det3(a):
+    return (a[0, 0] * (a[1, 1] * a[2, 2] - a[1, 2] * a[2, 1])
+            - a[0, 1] * (a[1, 0] * a[2, 2] - a[1, 2] * a[2, 0])
+            + a[0, 2] * (a[1, 0] * a[2, 1] - a[1, 1] * a[2, 0]))
+
+
+@nb.njit(cache=True, inline="always")
+def _solve3(a, b, det):
+    """Solve the 3x3 system a x = b (det = det a) by Cramer's rule."""
+    x0 = (b[0] * (a[1, 1] * a[2, 2] - a[1, 2] * a[2, 1])
+          - a[0, 1] * (b[1] * a[2, 2] - a[1, 2] * b[2])
+          + a[0, 2] * (b[1] * a[2, 1] - a[1, 1] * b[2])) / det
+    x1 = (a[0, 0] * (b[1] * a[2, 2] - a[1, 2] * b[2])
+          - b[0] * (a[1, 0] * a[2, 2] - a[1, 2] * a[2, 0])
+          + a[0, 2] * (a[1, 0] * b[2] - b[1] * a[2, 0])) / det
+    x2 = (a[0, 0] * (a[1, 1] * b[2] - b[1] * a[2, 1])
+          - a[0, 1] * (a[1, 0] * b[2] - b[1] * a[2, 0])
+          + b[0] * (a[1, 0] * a[2, 1] - a[1, 1] * a[2, 0])) / det
+    return x0, x1, x2
+
+
+@nb.njit(cache=True, parallel=True)
+def update_ghosts(nf, mx, my, flip_x, flip_y, kappa, vol0, start, nbr, wij, X, Y, U, V, R, P, VOL,
+                  GX, GY, fxw, fyw, rho0, c0):
+    """Set R, P, U, V, VOL, GX, GY (grad rho) of the ghosts (indices nf + k) from
+    their mirror points; kappa is the kernel mass inside the tank at each mirror
+    point, vol0 the lattice volume, (fxw, fyw) the body force at the wall point."""
+    ng = mx.size
+    for k in nb.prange(ng):
+        a = np.zeros((3, 3))
+        bp = np.zeros(3)
+        bu = np.zeros(3)
+        bv = np.zeros(3)
+        for m in range(start[k], start[k + 1]):
+            j = nbr[m]
+            wv = wij[m] * VOL[j]
+            dx = X[j] - mx[k]
+            dy = Y[j] - my[k]
+            a[0, 0] += wv
+            a[0, 1] += wv * dx
+            a[0, 2] += wv * dy
+            a[1, 1] += wv * dx * dx
+            a[1, 2] += wv * dx * dy
+            a[2, 2] += wv * dy * dy
+            bp[0] += wv * P[j]
+            bp[1] += wv * P[j] * dx
+            bp[2] += wv * P[j] * dy
+            bu[0] += wv * U[j]
+            bu[1] += wv * U[j] * dx
+            bu[2] += wv * U[j] * dy
+            bv[0] += wv * V[j]
+            bv[1] += wv * V[j] * dx
+            bv[2] += wv * V[j] * dy
+        a[1, 0] = a[0, 1]
+        a[2, 0] = a[0, 2]
+        a[2, 1] = a[1, 2]
+        pm = 0.0
+        dpx = 0.0
+        dpy = 0.0
+        um = 0.0
+        vm = 0.0
+        fraction = min(1.0, a[0, 0] / kappa[k])
+        if fraction > DRY:
+            det = _det3(a)
+            if det > MLS_CONDITION * a[0, 0] * a[1, 1] * a[2, 2]:
+                pm, dpx, dpy = _solve3(a, bp, det)
+                um, _, _ = _solve3(a, bu, det)
+                vm, _, _ = _solve3(a, bv, det)
+            else:
+                pm = bp[0] / a[0, 0]
+                um = bu[0] / a[0, 0]
+                vm = bv[0] / a[0, 0]
+        i = nf + k
+        VOL[i] = vol0 if fraction >= 0.5 else 0.0
+        fx = fxw[k]
+        fy = fyw[k]
+        pm = max(pm, 0.0)  # no tension from extrapolation above the free surface
+        rho_m = density(pm, rho0, c0)
+        P[i] = pm + rho_m * (fx * (X[i] - mx[k]) + fy * (Y[i] - my[k]))
+        R[i] = density(P[i], rho0, c0)
+        U[i] = -um if flip_x[k] else um
+        V[i] = -vm if flip_y[k] else vm
+        GX[i] = (rho_m * fx if flip_x[k] else dpx) / (c0 * c0)
+        GY[i] = (rho_m * fy if flip_y[k] else dpy) / (c0 * c0)

@@ -1,0 +1,25 @@
+"""Wendland C2 kernel in 2D with support radius 2 eps:
+W(r) = 7/(4 pi eps^2) (1 - q/2)^4 (2 q + 1), q = r/eps  (Wendland 1995);
+dW/dr = 7/(4 pi eps^3) (-5 q) (1 - q/2)^3."""
+
+import math
+
+import numba as nb
+
+
+@nb.njit(cache=True, inline="always")
+def w(r, eps):
+    q = r / eps
+    if q >= 2.0:
+        return 0.0
+    a = 1.0 - 0.5 * q
+    return 7.0 / (4.0 * math.pi * eps * eps) * a * a * a * a * (2.0 * q + 1.0)
+
+
+@nb.njit(cache=True, inline="always")
+def dw_dr(r, eps):
+    q = r / eps
+    if q >= 2.0:
+        return 0.0
+    a = 1.0 - 0.5 * q
+    return -35.0 / (4.0 * math.pi * eps * eps * eps) * q * a * a * a
