@@ -15,6 +15,7 @@ HERE = Path(__file__).parent
 SCRIPTS = {
     "TankMotion": "tank_motion_fmu.py",
     "ModalSloshing": "modal_sloshing_fmu.py",
+    "SPHSloshing": "sph_sloshing_fmu.py",
 }
 
 

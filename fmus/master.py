@@ -13,11 +13,11 @@ from pathlib import Path
 
 import numpy as np
 
-from fmus.parameters import KINEMATICS, modal_values, motion_values
+from fmus.parameters import KINEMATICS, modal_values, motion_values, sph_values
 from fmus.progress import Progress
 from fmus.slave import FmuStepRefused, Slave
 
-SOLVER_FMUS = {"modal": ("ModalSloshing", modal_values)}
+SOLVER_FMUS = {"modal": ("ModalSloshing", modal_values), "sph": ("SPHSloshing", sph_values)}
 
 
 @dataclass
@@ -44,7 +44,8 @@ def check_solvers_available(solvers):
         raise ValueError(f"solver(s) {missing} not available in this version; available: {sorted(SOLVER_FMUS)}")
 
 
-def cosimulate(scene, fmu_paths: dict, signals_csv=None, t_end=None, progress=None, flush_every=200) -> RunResult:
+def cosimulate(scene, fmu_paths: dict, signals_csv=None, t_end=None, progress=None, flush_every=200,
+               snapshot_dir="") -> RunResult:
     """Run the scene through the FMUs (fmu_paths: FMU name -> file); write every
     output to signals_csv as it goes (column `time`, then `<instance>.<variable>`)."""
     check_solvers_available(scene.run.solvers)
@@ -54,7 +55,8 @@ def cosimulate(scene, fmu_paths: dict, signals_csv=None, t_end=None, progress=No
     slaves = [("motion", Slave(fmu_paths["TankMotion"], "motion"), motion_values(scene))]
     for s in scene.run.solvers:
         fmu_name, values = SOLVER_FMUS[s]
-        slaves.append((s, Slave(fmu_paths[fmu_name], s), values(scene)))
+        params = values(scene, snapshot_dir) if s == "sph" else values(scene)
+        slaves.append((s, Slave(fmu_paths[fmu_name], s), params))
     motion = slaves[0][1]
     solvers = [sl for _, sl, _ in slaves[1:]]
     columns = ["time"] + [f"{name}.{v}" for name, sl, _ in slaves for v in sl.outputs]

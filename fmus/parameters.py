@@ -41,6 +41,21 @@ MODAL_PARAMETERS = TANK_PARAMETERS + (
     ("steepness_limit", "modal.steepness_limit", 1.0, "max |d eta/dx| of the validity monitor"),
 )
 
+SPH_PARAMETERS = TANK_PARAMETERS + (
+    ("resolution", "sph.resolution", 10.0, "particles over the depth, h/dx"),
+    ("sph_viscosity", "sph.viscosity", 2.4e-4, "SPH viscosity nu_sph [m^2/s]"),
+    ("eps_over_dx", "sph.eps_over_dx", 2.0, "smoothing length / particle spacing"),
+    ("cfl", "sph.cfl", 1.0, "CFL number, dt = cfl eps/c0"),
+    ("sound_speed", "sph.sound_speed", 0.0, "c0 [m/s]; 0: 10 sqrt(gravity_bound h)"),
+    ("gravity_bound", "sph.gravity_bound", 9.81, "largest effective gravity of the motion [m/s^2]"),
+    ("with_roll", "motion.roll", 0, "1: evaluate the rotational body-force terms"),
+    ("block_width", "sph.block[0]", 0.0, "dam-break block width [m]; 0: a layer of depth h"),
+    ("block_height", "sph.block[1]", 0.0, "dam-break block height [m]"),
+    ("snapshot_interval", "sph.snapshot_interval", 0.0, "VTK snapshot interval [s]; 0: none"),
+    ("snapshot_dir", "sph.snapshot_dir", "", "folder of the VTK snapshots"),
+)
+DIAGNOSTIC_OUTPUTS = ("particles", "time_step", "rho_min", "rho_max", "kinetic_energy", "steps")
+
 
 def parameter_name(params, field: str) -> str:
     """FMU parameter behind a scene field (for error messages), or the field itself."""
@@ -71,6 +86,16 @@ def modal_values(scene: Scene) -> dict:
             "fluid_depth": f.depth, "fluid_density": f.density, "fluid_viscosity": f.viscosity,
             "roll_axis_x": scene.motion.axis[0], "roll_axis_y": scene.motion.axis[1],
             "modes": md.modes, "solver_step": md.dt, "steepness_limit": md.steepness_limit}
+
+
+def sph_values(scene: Scene, snapshot_dir="") -> dict:
+    sp = scene.sph
+    return {**{k: v for k, v in modal_values(scene).items() if k in {n for n, *_ in TANK_PARAMETERS}},
+            "resolution": sp.resolution, "sph_viscosity": sp.viscosity, "eps_over_dx": sp.eps_over_dx,
+            "cfl": sp.cfl, "sound_speed": sp.sound_speed, "gravity_bound": scene.gravity_bound(),
+            "with_roll": int(scene.motion_config().has_roll),
+            "block_width": sp.block[0] if sp.block else 0.0, "block_height": sp.block[1] if sp.block else 0.0,
+            "snapshot_interval": sp.snapshot_interval, "snapshot_dir": str(snapshot_dir)}
 
 
 def motion_section(p) -> dict:

@@ -14,7 +14,8 @@ def run_scene(scene, out_dir, t_end=None) -> dict:
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     fmus = build_fmus(out / "fmus", ["TankMotion"] + [SOLVER_FMUS[s][0] for s in scene.run.solvers])
-    result = cosimulate(scene, fmus, signals_csv=out / "signals.csv", t_end=t_end)
+    snapshots = out / "snapshots" if scene.sph.snapshot_interval > 0 else ""
+    result = cosimulate(scene, fmus, signals_csv=out / "signals.csv", t_end=t_end, snapshot_dir=snapshots)
     report = compare_run(scene, result)
     (out / "comparison.json").write_text(json.dumps(report, indent=2))
     files = {"signals": out / "signals.csv", "comparison": out / "comparison.json"}

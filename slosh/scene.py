@@ -157,6 +157,11 @@ class ModalSpec:
 class SphSpec:
     resolution: float = 10.0   # h/dx
     viscosity: float = 2.4e-4  # nu_sph [m^2/s]
+    eps_over_dx: float = 2.0   # smoothing length / particle spacing
+    cfl: float = 1.0           # dt = cfl eps/c0
+    sound_speed: float = 0.0   # c0 [m/s]; 0: 10 sqrt(g_max h)
+    block: tuple = ()          # (width, height) [m] of a dam-break block at the left wall; empty: a layer
+    snapshot_interval: float = 0.0  # [s] between VTK particle snapshots; 0: none
 
 
 @dataclass(frozen=True)
@@ -184,6 +189,35 @@ class Scene:
 
     def motion_config(self):
         return motion_config(self.motion, self.base_dir)
+
+    def gravity_bound(self) -> float:
+        """Upper bound of the effective gravity |f| [m/s^2] over the motion (for c0):
+        g plus the translational and rotational acceleration amplitudes."""
+        m, g = self.motion, G
+        if m.table is not None:
+            k = self.motion_config()
+            from motion import Motion
+            acc = Motion(k).sample(np.linspace(0.0, self.run.t_end, 2001))
+            return g + float(np.max(np.hypot(acc[:, 2], acc[:, 5])))
+        r = math.hypot(self.tank.length, self.tank.height)
+        bound = g
+        for d in (m.sway, m.heave):
+            if d is not None:
+                bound += d.amplitude * d.omega**2
+        if m.roll is not None:
+            bound += (d := m.roll).amplitude * d.omega**2 * r + (d.amplitude * d.omega) ** 2 * r
+        return bound
+
+    def sph_config(self):
+        from sph_core import SPHConfig
+
+        sp, blk = self.sph, self.sph.block
+        return SPHConfig(length=self.tank.length, height=self.tank.height, depth=self.fluid.depth,
+                         breadth=self.tank.breadth, density=self.fluid.density, nu_sph=sp.viscosity,
+                         resolution=sp.resolution, eps_over_dx=sp.eps_over_dx, cfl=sp.cfl,
+                         c0=sp.sound_speed, g_max=self.gravity_bound(), axis=self.motion.axis,
+                         with_roll=self.motion_config().has_roll,
+                         block_width=blk[0] if blk else 0.0, block_height=blk[1] if blk else 0.0)
 
     def modal_config(self):
         from modal_core import ModalConfig
@@ -301,6 +335,27 @@ def modal_from_dict(d) -> ModalSpec:
     return modal
 
 
+def sph_from_dict(d, tank: Tank, fluid: Fluid) -> SphSpec:
+    """[sph]: resolution 2..400 (h/dx), viscosity >= 0, eps/dx in [1, 3], CFL in (0, 2]
+    (RK4 with these kernels is unstable beyond), sound speed >= 0, optional block."""
+    sp = d if isinstance(d, _Section) else _Section(d, "sph")
+    block = sp.get("block", [])
+    if block != [] and (not isinstance(block, list) or len(block) != 2 or not all(
+            isinstance(b, (int, float)) and not isinstance(b, bool) and math.isfinite(b) for b in block)
+            or not (0 < block[0] <= tank.length and 0 < block[1] < tank.height)):
+        raise SceneError(sp.name("block"), f"must be [width, height] with 0 < width <= tank.length = "
+                         f"{tank.length:g} and 0 < height < tank.height = {tank.height:g} m, got {block!r}")
+    spec = SphSpec(sp.num("resolution", 10.0, lo=2.0, hi=400.0, lo_open=False, hi_open=False),
+                   sp.num("viscosity", 2.4e-4, lo=0.0, lo_open=False),
+                   sp.num("eps_over_dx", 2.0, lo=1.0, hi=3.0, lo_open=False, hi_open=False),
+                   sp.num("cfl", 1.0, lo=0.0, hi=2.0, hi_open=False),
+                   sp.num("sound_speed", 0.0, lo=0.0, lo_open=False),
+                   tuple(float(b) for b in block),
+                   sp.num("snapshot_interval", 0.0, lo=0.0, lo_open=False))
+    sp.finish()
+    return spec
+
+
 def scene_from_dict(raw: dict, base_dir=".") -> Scene:
     """Validate a scene dictionary (parsed TOML) and build the typed Scene."""
     top = _Section(raw, "")
@@ -322,10 +377,7 @@ def scene_from_dict(raw: dict, base_dir=".") -> Scene:
     rs.finish()
 
     modal = modal_from_dict(top.sub("modal") or _Section({}, "modal"))
-    sp = top.sub("sph") or _Section({}, "sph")
-    sph = SphSpec(sp.num("resolution", 10.0, lo=2.0, hi=400.0, lo_open=False, hi_open=False),
-                  sp.num("viscosity", 2.4e-4, lo=0.0, lo_open=False))
-    sp.finish()
+    sph = sph_from_dict(top.sub("sph") or _Section({}, "sph"), tank, fluid)
     pr = top.sub("probes") or _Section({}, "probes")
     probes = pr.get("x_over_L", [0.95, 0.99, 1.0])
     if (not isinstance(probes, list) or not probes or

@@ -1,0 +1,107 @@
+"""SPHSloshing FMU: the delta-SPH solver (sph_core) driven by the nine tank
+kinematics, with the same outputs as ModalSloshing plus diagnostics; sub-steps
+internally with the kinematics held over each communication step, and can
+write VTK particle snapshots at a chosen interval."""
+
+from pathlib import Path
+
+from pythonfmu import Fmi2Causality, Fmi2Slave
+
+from fmus import adapter
+from fmus.parameters import (DIAGNOSTIC_OUTPUTS, KINEMATICS, LOAD_OUTPUTS, PROBE_OUTPUTS,
+                             SPH_PARAMETERS, parameter_name)
+
+_DESCRIPTIONS = {
+    "eta_095": "free-surface elevation at x/L = 0.95 [m above still level]",
+    "eta_099": "free-surface elevation at x/L = 0.99 [m above still level]",
+    "eta_100": "free-surface elevation at the right wall x/L = 1 [m above still level]",
+    "force_x": "liquid force on the tank along tank x [N]",
+    "force_y": "liquid force on the tank along tank y [N]",
+    "moment": "liquid moment on the tank about the roll axis, counter-clockwise [N m]",
+    "valid": "false once the SPH run has failed (particle outside the tank, non-finite state)",
+    "particles": "number of fluid particles", "time_step": "SPH time step [s]",
+    "rho_min": "smallest particle density [kg/m^3]", "rho_max": "largest particle density [kg/m^3]",
+    "kinetic_energy": "kinetic energy of the liquid in the tank frame [J]", "steps": "SPH steps taken",
+}
+
+
+class SPHSloshing(Fmi2Slave):
+    author = "slosh"
+    description = "2D delta-SPH sloshing solver (Antuono et al., eq. II.1)"
+
+    def __init__(self, **kwargs):
+        super().__init__(**kwargs)
+        self._refusal = None
+        self._solver = None
+        self._next_snapshot = 0.0
+        self._snapshots = 0
+        adapter.register_parameters(self, SPH_PARAMETERS)
+        adapter.register_kinematics(self, Fmi2Causality.input)
+        adapter.register_outputs(self, tuple(PROBE_OUTPUTS) + LOAD_OUTPUTS + ("valid",) + DIAGNOSTIC_OUTPUTS,
+                                 _DESCRIPTIONS, boolean=("valid",))
+
+    def exit_initialization_mode(self):
+        from slosh.scene import SceneError, fluid_from_dict, sph_from_dict, tank_from_dict
+        from sph_core import SPHConfig, SPHSolver
+
+        p = adapter.parameter_values(self, SPH_PARAMETERS)
+        try:
+            tank = tank_from_dict({"length": p["tank_length"], "breadth": p["tank_breadth"],
+                                   "height": p["tank_height"]})
+            fluid = fluid_from_dict({"depth": p["fluid_depth"], "density": p["fluid_density"],
+                                     "viscosity": p["fluid_viscosity"]}, tank)
+            block = [p["block_width"], p["block_height"]] if p["block_width"] > 0 else []
+            sp = sph_from_dict({"resolution": p["resolution"], "viscosity": p["sph_viscosity"],
+                                "eps_over_dx": p["eps_over_dx"], "cfl": p["cfl"],
+                                "sound_speed": p["sound_speed"], "block": block,
+                                "snapshot_interval": p["snapshot_interval"]}, tank, fluid)
+            if not p["gravity_bound"] > 0.0:
+                raise SceneError("sph.gravity_bound", f"must be > 0 m/s^2, got {p['gravity_bound']}")
+            cfg = SPHConfig(length=tank.length, height=tank.height, depth=fluid.depth, breadth=tank.breadth,
+                            density=fluid.density, nu_sph=sp.viscosity, resolution=sp.resolution,
+                            eps_over_dx=sp.eps_over_dx, cfl=sp.cfl, c0=sp.sound_speed,
+                            g_max=p["gravity_bound"], axis=(p["roll_axis_x"], p["roll_axis_y"]),
+                            with_roll=bool(p["with_roll"]),
+                            block_width=block[0] if block else 0.0, block_height=block[1] if block else 0.0)
+            self._interval = sp.snapshot_interval
+            self._dir = Path(p["snapshot_dir"] or ".")
+            self._solver = SPHSolver(cfg, [x * tank.length for x in PROBE_OUTPUTS.values()])
+            self._publish()
+        except SceneError as exc:
+            adapter.refuse(self, f"parameter {parameter_name(SPH_PARAMETERS, exc.field)}: {exc}")
+        except Exception as exc:
+            adapter.refuse(self, f"SPHSloshing initialisation failed: {exc}")
+
+    def _publish(self):
+        s = self._solver
+        for name, value in zip(PROBE_OUTPUTS, s.elevations()):
+            setattr(self, name, float(value))
+        for name, value in zip(LOAD_OUTPUTS, s.loads()):
+            setattr(self, name, float(value))
+        d = s.diagnostics()
+        self.particles, self.time_step, self.steps = float(d["particles"]), d["dt"], float(d["steps"])
+        self.rho_min, self.rho_max, self.kinetic_energy = d["rho_min"], d["rho_max"], d["kinetic_energy"]
+        if self._interval > 0.0 and s.t >= self._next_snapshot - 1e-12:
+            from fmus.vtk import write_particles
+            write_particles(self._dir / f"sph_{self._snapshots:05d}.vtk", s.snapshot(), s.t)
+            self._snapshots += 1
+            self._next_snapshot += self._interval
+
+    def _step(self, t, dt):
+        from sph_core import SPHFailure
+
+        bad = adapter.non_finite_inputs(self)
+        if bad:
+            adapter.log_error(self, f"non-finite inputs {bad} at t = {t:g} s; step refused, state unchanged")
+            return False
+        try:
+            self._solver.advance(t, dt, [getattr(self, n) for n in KINEMATICS])
+        except SPHFailure as exc:
+            self.valid = False
+            adapter.refuse(self, f"the SPH run failed: {exc}")
+            return False
+        self._publish()
+        return True
+
+    def do_step(self, current_time, step_size):
+        return adapter.guarded(self, "SPHSloshing.do_step", self._step, current_time, step_size)
