@@ -3,12 +3,17 @@
 Each ghost takes its values from its mirror point inside the tank, where
 pressure, its gradient and the velocity are interpolated from the fluid
 particles by first-order moving least squares (Shepard's zeroth order where
-the MLS matrix is ill-conditioned). A ghost's volume is the lattice volume
-times the fluid fraction at its mirror point (Shepard sum over kappa, the
-kernel mass inside the tank there), so that the ghosts are a mirror image of
-the fluid's occupancy: ghosts above the free surface are absent instead of
-completing the kernel of the surface particles on one side only, which would
-push the liquid down along the walls.
+the MLS matrix is ill-conditioned; zero pressure and velocity where the
+mirror point is dry, i.e. its fluid fraction, the Shepard sum over kappa (the
+kernel mass inside the tank there), is below 5%). Ghosts keep the lattice
+volume everywhere, so the wall is present above the free surface too (run-up
+sheets). Measured cost of this choice: where the free surface meets a wall,
+the dry ghosts complete the kernel of the surface particles on the wall side
+only, and the liquid settles about 0.25 dx lower along the wall (still water:
+-2.4% of h at the wall probe at h/dx = 10, -1.2% at 20; a static, first-order
+offset). Making ghost volumes follow the mirror's fluid fraction removes that
+offset but opens the wall at the free surface: particles then leak out on a
+run-up, and in still water the liquid creeps up the walls.
 Then, with f the body force at the wall and n the outward normal:
   - free slip: the velocity component normal to the wall is reversed
     (both components in a corner), the tangential one kept;
@@ -48,11 +53,11 @@ def _solve3(a, b, det):
 
 
 @nb.njit(cache=True, parallel=True)
-def update_ghosts(nf, mx, my, flip_x, flip_y, kappa, vol0, start, nbr, wij, X, Y, U, V, R, P, VOL,
+def update_ghosts(nf, mx, my, flip_x, flip_y, kappa, start, nbr, wij, X, Y, U, V, R, P, VOL,
                   GX, GY, fxw, fyw, rho0, c0):
-    """Set R, P, U, V, VOL, GX, GY (grad rho) of the ghosts (indices nf + k) from
-    their mirror points; kappa is the kernel mass inside the tank at each mirror
-    point, vol0 the lattice volume, (fxw, fyw) the body force at the wall point."""
+    """Set R, P, U, V, GX, GY (grad rho) of the ghosts (indices nf + k) from their
+    mirror points; kappa is the kernel mass inside the tank at each mirror point,
+    (fxw, fyw) the body force at the wall point."""
     ng = mx.size
     for k in nb.prange(ng):
         a = np.zeros((3, 3))
@@ -99,7 +104,6 @@ def update_ghosts(nf, mx, my, flip_x, flip_y, kappa, vol0, start, nbr, wij, X, Y
                 um = bu[0] / a[0, 0]
                 vm = bv[0] / a[0, 0]
         i = nf + k
-        VOL[i] = vol0 if fraction >= 0.5 else 0.0
         fx = fxw[k]
         fy = fyw[k]
         pm = max(pm, 0.0)  # no tension from extrapolation above the free surface
@@ -110,3 +114,32 @@ def update_ghosts(nf, mx, my, flip_x, flip_y, kappa, vol0, start, nbr, wij, X, Y
         V[i] = -vm if flip_y[k] else vm
         GX[i] = (rho_m * fx if flip_x[k] else dpx) / (c0 * c0)
         GY[i] = (rho_m * fy if flip_y[k] else dpy) / (c0 * c0)
+
+
+WALL_GUARD_RANGE = 0.25   # of dx: the guard acts closer to a wall than dx/4 (still water sits at dx/2)
+WALL_GUARD_STRENGTH = 0.01  # of c0^2: stops a particle arriving at up to 0.08 c0; omega dt ~ 1 for RK4
+
+
+@nb.njit(cache=True, parallel=True)
+def add_wall_guard(nf, X, Y, L, H, dx, c0, du, dv):
+    """Short-range wall repulsion, a safety net that the fixed-ghost scheme lacks
+    (the Neumann ghosts carry no pressure jump, so a particle driven hard
+    enough can slip through a wall). Acceleration away from each wall at
+    distance d < d0 = dx/4: a = k (1 - d/d0)^2/d0, k = 0.01 c0^2 (the form of
+    Monaghan's boundary forces; zero at d0, so particles on the still-water
+    lattice, d >= dx/2, never feel it). Not part of eq. II.1: reported as such."""
+    d0 = WALL_GUARD_RANGE * dx
+    k = WALL_GUARD_STRENGTH * c0 * c0 / d0
+    for i in nb.prange(nf):
+        d = X[i]
+        if d < d0:
+            du[i] += k * (1.0 - d / d0) ** 2
+        d = L - X[i]
+        if d < d0:
+            du[i] -= k * (1.0 - d / d0) ** 2
+        d = Y[i]
+        if d < d0:
+            dv[i] += k * (1.0 - d / d0) ** 2
+        d = H - Y[i]
+        if d < d0:
+            dv[i] -= k * (1.0 - d / d0) ** 2

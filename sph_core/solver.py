@@ -4,13 +4,14 @@ co-simulation reads from it (probes, loads, diagnostics, snapshots).
 Stage order of one right-hand side: (1) EOS and volumes of the fluid, (2) cell
 list of fluid and ghosts, (3) ghosts from their mirror points (MLS, free slip,
 Neumann), (4) renormalization matrix and <grad rho>, (5) body force,
-(6) continuity with density diffusion and momentum with viscosity."""
+(6) continuity with density diffusion and momentum with viscosity, (7) the
+short-range wall guard (boundary.add_wall_guard)."""
 
 import numba as nb
 import numpy as np
 
 from motion.body_force import body_force
-from sph_core.boundary import update_ghosts
+from sph_core.boundary import add_wall_guard, update_ghosts
 from sph_core.config import SPHConfig
 from sph_core.forces import fluid_rhs
 from sph_core.free_surface import detect_free_surface
@@ -69,8 +70,7 @@ class SPHSolver:
         self.X, self.Y = np.zeros(n), np.zeros(n)
         self.X[nf:], self.Y[nf:] = gx, gy
         self.U, self.V, self.R, self.P = (np.zeros(n) for _ in range(4))
-        self.VOL = np.zeros(n)
-        self.vol_ghost = vol_ghost
+        self.VOL = np.full(n, vol_ghost)  # fluid entries are m/rho, set at every stage
         self.kappa_mirror = kernel_mass_table(self.mx, self.my, cfg.length, cfg.height, cfg.eps)
         self.GX, self.GY = np.zeros(n), np.zeros(n)
         self.FX, self.FY = np.zeros(nf), np.zeros(nf)
@@ -107,7 +107,7 @@ class SPHSolver:
         _load_fluid(s, self.mass, nf, c.density, self.c0, self.X, self.Y, self.U, self.V, self.R, self.P, self.VOL)
         self.grid.bin(self.X, self.Y)
         m = self.nl_mirror.build(self.grid, self.mx, self.my, self.X, self.Y, nf)
-        update_ghosts(nf, self.mx, self.my, self.flip_x, self.flip_y, self.kappa_mirror, self.vol_ghost, m.start, m.nbr, m.w, self.X, self.Y,
+        update_ghosts(nf, self.mx, self.my, self.flip_x, self.flip_y, self.kappa_mirror, m.start, m.nbr, m.w, self.X, self.Y,
                       self.U, self.V, self.R, self.P, self.VOL, self.GX, self.GY, self.FXW, self.FYW,
                       c.density, self.c0)
         f = self.nl_fluid.build(self.grid, self.X[:nf], self.Y[:nf], self.X, self.Y, nf + self.ng)
@@ -124,6 +124,7 @@ class SPHSolver:
         fluid_rhs(nf, f.start, f.nbr, f.gx, f.gy, self.X, self.Y, self.U, self.V, self.R, self.P, self.VOL,
                   self.GX, self.GY, self.FX, self.FY, c.delta, c.eps, self.c0, c.alpha, c.density,
                   d[4], d[2], d[3])
+        add_wall_guard(nf, s[0], s[1], c.length, c.height, self.lattice.dx_y, self.c0, d[2], d[3])
         d[0, :] = s[2]
         d[1, :] = s[3]
 

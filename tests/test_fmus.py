@@ -126,3 +126,31 @@ def test_master_keeps_what_it_computed_when_a_step_is_refused(fmus, tmp_path):
     assert not r.completed and "diverged" in r.message
     lines = csv.read_text().strip().splitlines()
     assert len(lines) - 1 == len(r.rows) >= 2
+
+
+def test_sph_fmu_equals_sph_core_driven_directly(fmus, tmp_path):
+    """SPHSloshing through the master against sph_core advanced by the same held
+    kinematics: the same arithmetic, so agreement to 1e-12 m; the SPH step
+    divides the communication step (ceil(comm/dt) equal sub-steps)."""
+    from fmus.build import build_fmus
+    from sph_core import SPHSolver
+    from motion import Motion
+
+    paths = {**fmus, **build_fmus(tmp_path, ["SPHSloshing"])}
+    scene = load_scene("lr1", ["run.t_end=0.3", "run.comm_step=0.01", "run.solvers=['sph']",
+                               "sph.resolution=5", "sph.snapshot_interval=0.1"])
+    r = cosimulate(scene, paths, snapshot_dir=tmp_path / "snaps")
+    assert r.completed, r.message
+    m = Motion(scene.motion_config())
+    s = SPHSolver(scene.sph_config(), [p * scene.tank.length for p in (0.95, 0.99, 1.0)])
+    ref = [s.elevations()]
+    for k in range(30):
+        s.advance(k * 0.01, 0.01, m(k * 0.01))
+        ref.append(s.elevations())
+    fmu = np.column_stack([r.signal(f"sph.{p}") for p in ("eta_095", "eta_099", "eta_100")])
+    err = np.abs(fmu - np.array(ref)).max()
+    print(f"MEASURED sph fmu vs direct max|d eta| = {err:.3g} m")
+    assert err < 1e-12
+    assert r.signal("sph.steps")[-1] == s.steps
+    vtk = sorted((tmp_path / "snaps").glob("sph_*.vtk"))
+    assert len(vtk) == 4 and "POINTS" in vtk[-1].read_text()[:200]

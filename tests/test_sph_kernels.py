@@ -1,0 +1,91 @@
+"""sph_core kernels: Wendland normalisation, exact renormalized gradient,
+vanishing density diffusion for a hydrostatic field, exact mass."""
+
+import numpy as np
+import pytest
+
+from sph_core import SPHConfig, SPHSolver
+from sph_core.forces import fluid_rhs
+from sph_core.kernel import dw_dr, w
+from sph_core.neighbours import CellGrid, NeighbourList
+from sph_core.renormalization import renormalize
+
+
+def test_wendland_kernel_is_normalised():
+    """int W dA = 1 and int r dW/dr dA = -2 (i.e. -int r (x) grad W = I) in 2D, by
+    a 4000-point radial rule: tolerance 1e-6."""
+    eps = 0.3
+    r = (np.arange(4000) + 0.5) * (2 * eps / 4000)
+    dr = 2 * eps / 4000
+    assert np.sum([w(x, eps) * 2 * np.pi * x for x in r]) * dr == pytest.approx(1.0, abs=1e-6)
+    assert np.sum([dw_dr(x, eps) * x * 2 * np.pi * x for x in r]) * dr == pytest.approx(-2.0, abs=1e-6)
+
+
+def block_with_linear_density(n=24, dx=0.01, grad=(3.0, -7.0), rho0=1000.0):
+    xs = (np.arange(n) + 0.5) * dx
+    X, Y = np.meshgrid(xs, xs, indexing="ij")
+    x, y = X.ravel().copy(), Y.ravel().copy()
+    rng = np.random.default_rng(1)
+    x += rng.uniform(-0.1, 0.1, x.size) * dx  # a disordered lattice: no help from symmetry
+    y += rng.uniform(-0.1, 0.1, y.size) * dx
+    rho = rho0 + grad[0] * x + grad[1] * y
+    return x, y, rho, np.full(x.size, dx * dx)
+
+
+def neighbour_sums(x, y, rho, vol, eps):
+    n = x.size
+    grid = CellGrid(-0.1, -0.1, 0.4, 0.4, eps, n)
+    grid.bin(x, y)
+    nl = NeighbourList(n, eps).build(grid, x, y, x, y, n)
+    out = {k: np.zeros(n) for k in ("GX", "GY", "LAM", "L11", "L12", "L21", "L22")}
+    renormalize(n, nl.start, nl.nbr, nl.gx, nl.gy, x, y, rho, vol, out["GX"], out["GY"], out["LAM"],
+                out["L11"], out["L12"], out["L21"], out["L22"])
+    return nl, out
+
+
+def test_renormalized_gradient_is_exact_for_a_linear_field():
+    """<grad rho>_i = L_i sum (rho_j - rho_i) grad W V_j reproduces a linear field's
+    gradient at every particle with a regular matrix, the block's edges included
+    (round-off: 1e-9 relative)."""
+    x, y, rho, vol = block_with_linear_density()
+    nl, o = neighbour_sums(x, y, rho, vol, 0.02)
+    assert np.allclose(o["GX"], 3.0, rtol=1e-9) and np.allclose(o["GY"], -7.0, rtol=1e-9)
+    inner = (x > 0.06) & (x < 0.18) & (y > 0.06) & (y < 0.18)
+    corner = (x < 0.015) & (y < 0.015)
+    assert np.all(np.abs(o["LAM"][inner] - 1) < 0.05) and np.all(o["LAM"][corner] < 0.75)
+
+
+def test_density_diffusion_vanishes_for_a_linear_density():
+    """With u = 0 the continuity equation reduces to the diffusion term, which
+    vanishes pair by pair for a linear density with exact gradients (DESIGN
+    section 5): |drho/dt| below 1e-9 of the term's scale delta eps c0 |grad rho|/eps."""
+    x, y, rho, vol = block_with_linear_density()
+    eps, c0 = 0.02, 10.0
+    nl, o = neighbour_sums(x, y, rho, vol, eps)
+    n = x.size
+    z = np.zeros(n)
+    drho, du, dv = np.zeros(n), np.zeros(n), np.zeros(n)
+    fluid_rhs(n, nl.start, nl.nbr, nl.gx, nl.gy, x, y, z, z, rho, c0**2 * (rho - 1000), vol, o["GX"], o["GY"],
+              z, z, 0.1, eps, c0, 0.0, 1000.0, drho, du, dv)
+    scale = 0.1 * eps * c0 * np.hypot(3.0, 7.0) / eps
+    assert np.abs(drho).max() < 1e-9 * scale
+    # and it is not zero for a density bump: the term really diffuses
+    bump = rho + 5.0 * np.exp(-((x - 0.12) ** 2 + (y - 0.12) ** 2) / 0.02**2)
+    nl, o = neighbour_sums(x, y, bump, vol, eps)
+    fluid_rhs(n, nl.start, nl.nbr, nl.gx, nl.gy, x, y, z, z, bump, c0**2 * (bump - 1000), vol, o["GX"], o["GY"],
+              z, z, 0.1, eps, c0, 0.0, 1000.0, drho, du, dv)
+    assert drho[np.argmax(bump)] < -1.0
+
+
+def test_mass_is_exact_and_particles_are_kept():
+    """Particles carry fixed masses: after 200 steps of forced sway, the masses are
+    bitwise the initial ones and their sum is the initial fluid mass."""
+    cfg = SPHConfig(length=0.4, height=0.2, depth=0.05, breadth=0.1, resolution=8)
+    s = SPHSolver(cfg)
+    m0 = s.mass.copy()
+    kin = np.zeros(9)
+    for k in range(200):
+        kin[2] = 2.0 * np.sin(10 * k * s.dt)
+        s.advance(k * s.dt, s.dt, kin)
+    assert s.S.shape[1] == m0.size and np.array_equal(s.mass, m0)
+    assert s.diagnostics()["mass"] == pytest.approx(cfg.breadth * m0.sum(), rel=1e-15)
