@@ -75,8 +75,12 @@ def cmd_rao(args):
         print(f"  {len(bad)} point(s) left the range of the modal model (valid = 0 in rao.csv)")
 
 
+DEMO_OVERRIDES = ["run.t_end=20.0", "sph.resolution=8"]
+
+
 def cmd_demo(args):
-    args.scene, args.set, args.solvers, args.t_end = "lr1", [], None, None
+    """lr1 near resonance through all three FMUs: modal and SPH compared at the probes."""
+    args.scene, args.set, args.solvers, args.t_end = "lr1", DEMO_OVERRIDES, "modal,sph", None
     code = cmd_run(args)
     print(f"demo plots are in {Path(args.out).resolve()}")
     return code
@@ -112,7 +116,7 @@ def build_parser():
     q.add_argument("--window", type=int, default=10, help="last periods over which extremes are taken")
     q.add_argument("--out", default="out/rao")
     q.set_defaults(fn=cmd_rao)
-    q = sub.add_parser("demo", help="the main job on the default scene (lr1 near resonance)")
+    q = sub.add_parser("demo", help="the main job: lr1 near resonance, modal and SPH (h/dx = 8), 20 s")
     q.add_argument("--out", default="out/demo")
     q.set_defaults(fn=cmd_demo)
     return p

@@ -40,10 +40,19 @@ def test_run_writes_signals_comparison_and_plots(tmp_path):
         assert (tmp_path / png).stat().st_size > 1000
 
 
-def test_sph_is_refused_before_any_computation(tmp_path, capsys):
-    assert main(["run", "lr1", "--solvers", "modal,sph", "--out", str(tmp_path)]) == 2
-    assert "sph" in capsys.readouterr().err
+def test_unknown_solver_is_refused_before_any_computation(tmp_path, capsys):
+    assert main(["run", "lr1", "--solvers", "modal,fem", "--out", str(tmp_path)]) == 2
+    assert "run.solvers" in capsys.readouterr().err
     assert not (tmp_path / "signals.csv").exists()
+
+
+@pytest.mark.integration
+def test_run_with_both_solvers_compares_them(tmp_path):
+    assert main(["run", "lr1", "--solvers", "modal,sph", "--t-end", "0.5", "--set", "sph.resolution=4",
+                 "--out", str(tmp_path)]) == 0
+    rep = json.loads((tmp_path / "comparison.json").read_text())
+    probes = {p["probe"] for p in rep["pairs"] if p["a"] == "modal" and p["b"] == "sph"}
+    assert probes == {"eta_095", "eta_099", "eta_100"}
 
 
 def test_rao_contract(tmp_path):
