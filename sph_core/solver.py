@@ -56,6 +56,18 @@ def _check_state(s, L, H):
     return outside, first, bad
 
 
+@nb.njit(cache=True)
+def shepard(start, nbr, wij, field, VOL, out):
+    for q in range(out.size):
+        num = 0.0
+        den = 0.0
+        for k in range(start[q], start[q + 1]):
+            wv = wij[k] * VOL[nbr[k]]
+            num += field[nbr[k]] * wv
+            den += wv
+        out[q] = num / den if den > 0.0 else 0.0
+
+
 class SPHSolver:
     def __init__(self, cfg: SPHConfig, probes_x=()):
         self.cfg = cfg
@@ -156,6 +168,16 @@ class SPHSolver:
         out = np.zeros(self.probes_x.size)
         probe_elevations(q.start, q.w, q.nbr, self.VOL, self.kappa, self.n_per_probe,
                          self.lattice.dx_y / 4.0, self.cfg.depth, out)
+        return out
+
+    def pressures(self, px, py) -> np.ndarray:
+        """Pressure [Pa] at points (px, py): Shepard interpolation of the fluid
+        particles' pressures, sum p_j W V_j / sum W V_j (0 where no fluid is near)."""
+        px, py = np.atleast_1d(np.asarray(px, float)), np.atleast_1d(np.asarray(py, float))
+        self._prepare(self.S)
+        q = NeighbourList(px.size, self.cfg.eps, per_point=64).build(self.grid, px, py, self.X, self.Y, self.nf)
+        out = np.zeros(px.size)
+        shepard(q.start, q.nbr, q.w, self.P, self.VOL, out)
         return out
 
     def loads(self):
