@@ -16,6 +16,26 @@ from pythonfmu.enums import Fmi2Status
 from fmus.parameters import KINEMATICS
 
 
+SOLVER_OUTPUT_DESCRIPTIONS = {
+    "eta_095": "free-surface elevation at x/L = 0.95 [m above still level]",
+    "eta_099": "free-surface elevation at x/L = 0.99 [m above still level]",
+    "eta_100": "free-surface elevation at the right wall x/L = 1 [m above still level]",
+    "force_x": "liquid force on the tank along tank x [N]",
+    "force_y": "liquid force on the tank along tank y [N]",
+    "moment": "liquid moment on the tank about the roll axis, counter-clockwise [N m]",
+}
+
+
+def tank_and_fluid(p):
+    """Validated scene Tank and Fluid from the shared tank parameters (fmus.parameters)."""
+    from slosh.scene import fluid_from_dict, tank_from_dict
+
+    tank = tank_from_dict({"length": p["tank_length"], "breadth": p["tank_breadth"], "height": p["tank_height"]})
+    fluid = fluid_from_dict({"depth": p["fluid_depth"], "density": p["fluid_density"],
+                             "viscosity": p["fluid_viscosity"]}, tank)
+    return tank, fluid
+
+
 def register_parameters(slave, specs):
     """Register FMU parameters (fixed variability) with their defaults as attributes."""
     for name, _, default, desc in specs:

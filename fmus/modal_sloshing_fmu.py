@@ -11,15 +11,8 @@ from modal_core.observe import NOT_FINITE
 from fmus.parameters import (KINEMATICS, LOAD_OUTPUTS, MODAL_PARAMETERS, PROBE_OUTPUTS,
                              parameter_name)
 
-_DESCRIPTIONS = {
-    "eta_095": "free-surface elevation at x/L = 0.95 [m above still level]",
-    "eta_099": "free-surface elevation at x/L = 0.99 [m above still level]",
-    "eta_100": "free-surface elevation at the right wall x/L = 1 [m above still level]",
-    "force_x": "liquid force on the tank along tank x [N]",
-    "force_y": "liquid force on the tank along tank y [N]",
-    "moment": "liquid moment on the tank about the roll axis, counter-clockwise [N m]",
-    "valid": "true while the state is inside the range of the modal model",
-}
+_DESCRIPTIONS = {**adapter.SOLVER_OUTPUT_DESCRIPTIONS,
+                 "valid": "true while the state is inside the range of the modal model"}
 
 
 class ModalSloshing(Fmi2Slave):
@@ -38,14 +31,11 @@ class ModalSloshing(Fmi2Slave):
 
     def exit_initialization_mode(self):
         from modal_core import ModalConfig, ModalSolver
-        from slosh.scene import SceneError, fluid_from_dict, modal_from_dict, tank_from_dict
+        from slosh.scene import SceneError, modal_from_dict
 
         p = adapter.parameter_values(self, MODAL_PARAMETERS)
         try:
-            tank = tank_from_dict({"length": p["tank_length"], "breadth": p["tank_breadth"],
-                                   "height": p["tank_height"]})
-            fluid = fluid_from_dict({"depth": p["fluid_depth"], "density": p["fluid_density"],
-                                     "viscosity": p["fluid_viscosity"]}, tank)
+            tank, fluid = adapter.tank_and_fluid(p)
             modal = modal_from_dict({"modes": p["modes"], "dt": p["solver_step"],
                                      "steepness_limit": p["steepness_limit"]})
             self._solver = ModalSolver(ModalConfig(

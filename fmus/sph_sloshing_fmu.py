@@ -12,12 +12,7 @@ from fmus.parameters import (DIAGNOSTIC_OUTPUTS, KINEMATICS, LOAD_OUTPUTS, PROBE
                              SPH_PARAMETERS, parameter_name)
 
 _DESCRIPTIONS = {
-    "eta_095": "free-surface elevation at x/L = 0.95 [m above still level]",
-    "eta_099": "free-surface elevation at x/L = 0.99 [m above still level]",
-    "eta_100": "free-surface elevation at the right wall x/L = 1 [m above still level]",
-    "force_x": "liquid force on the tank along tank x [N]",
-    "force_y": "liquid force on the tank along tank y [N]",
-    "moment": "liquid moment on the tank about the roll axis, counter-clockwise [N m]",
+    **adapter.SOLVER_OUTPUT_DESCRIPTIONS,
     "valid": "false once the SPH run has failed (particle outside the tank, non-finite state)",
     "particles": "number of fluid particles", "time_step": "SPH time step [s]",
     "rho_min": "smallest particle density [kg/m^3]", "rho_max": "largest particle density [kg/m^3]",
@@ -41,15 +36,12 @@ class SPHSloshing(Fmi2Slave):
                                  _DESCRIPTIONS, boolean=("valid",))
 
     def exit_initialization_mode(self):
-        from slosh.scene import SceneError, fluid_from_dict, sph_from_dict, tank_from_dict
+        from slosh.scene import SceneError, sph_from_dict
         from sph_core import SPHConfig, SPHSolver
 
         p = adapter.parameter_values(self, SPH_PARAMETERS)
         try:
-            tank = tank_from_dict({"length": p["tank_length"], "breadth": p["tank_breadth"],
-                                   "height": p["tank_height"]})
-            fluid = fluid_from_dict({"depth": p["fluid_depth"], "density": p["fluid_density"],
-                                     "viscosity": p["fluid_viscosity"]}, tank)
+            tank, fluid = adapter.tank_and_fluid(p)
             block = [p["block_width"], p["block_height"]] if p["block_width"] > 0 else []
             sp = sph_from_dict({"resolution": p["resolution"], "viscosity": p["sph_viscosity"],
                                 "eps_over_dx": p["eps_over_dx"], "cfl": p["cfl"],
