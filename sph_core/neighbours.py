@@ -1,6 +1,8 @@
 """Neighbour lists from a cell-linked list built by counting sort.
 
-Cells have the size of the kernel support 2 eps; `build_cells` sorts all
+Cells have the size of the smoothing length eps (half the support radius, so
+a query scans 5 x 5 cells, 100 eps^2 instead of the 144 eps^2 of 3 x 3 cells of
+2 eps: a third fewer candidates); `build_cells` sorts all
 particles by cell (counting sort, O(N)); `count_neighbours` and
 `fill_neighbours` then write, for each query point, the indices of the
 particles within the support into a CSR list (start[i]..start[i+1]), with
@@ -37,13 +39,13 @@ def build_cells(x, y, x0, y0, size, ncx, ncy, cell_start, order, cells, cursor):
 def _cell_range(qx, qy, x0, y0, size, ncx, ncy):
     cx = min(max(int((qx - x0) / size), 0), ncx - 1)
     cy = min(max(int((qy - y0) / size), 0), ncy - 1)
-    return max(cx - 1, 0), min(cx + 1, ncx - 1), max(cy - 1, 0), min(cy + 1, ncy - 1)
+    return max(cx - 2, 0), min(cx + 2, ncx - 1), max(cy - 2, 0), min(cy + 2, ncy - 1)
 
 
 @nb.njit(cache=True, parallel=True)
 def count_neighbours(qx, qy, x, y, jmax, x0, y0, size, ncx, ncy, cell_start, order, counts):
-    """counts[i] = number of particles j < jmax within 2 eps = size of query point i."""
-    r2max = size * size
+    """counts[i] = number of particles j < jmax within 2 eps = 2 size of query point i."""
+    r2max = 4.0 * size * size
     for i in nb.prange(qx.size):
         ax, bx, ay, by = _cell_range(qx[i], qy[i], x0, y0, size, ncx, ncy)
         c = 0
@@ -65,7 +67,7 @@ def fill_neighbours(qx, qy, x, y, jmax, eps, x0, y0, size, ncx, ncy, cell_start,
                     start, nbr, wij, gx, gy):
     """Fill the CSR list: nbr[k] = j, wij[k] = W(r_ij), (gx, gy)[k] = grad_i W_ij
     (the gradient with respect to the query point, i.e. dW/dr (r_i - r_j)/r)."""
-    r2max = size * size
+    r2max = 4.0 * size * size
     for i in nb.prange(qx.size):
         ax, bx, ay, by = _cell_range(qx[i], qy[i], x0, y0, size, ncx, ncy)
         k = start[i]
@@ -93,10 +95,10 @@ def fill_neighbours(qx, qy, x, y, jmax, eps, x0, y0, size, ncx, ncy, cell_start,
 
 
 class CellGrid:
-    """Cells of the kernel support size 2 eps over the padded tank [x0, x1] x [y0, y1]."""
+    """Cells of size eps over the padded tank [x0, x1] x [y0, y1]."""
 
     def __init__(self, x0, y0, x1, y1, eps, n_particles):
-        self.size = 2.0 * eps
+        self.size = eps
         self.x0, self.y0 = x0, y0
         self.ncx = int(np.ceil((x1 - x0) / self.size)) + 1
         self.ncy = int(np.ceil((y1 - y0) / self.size)) + 1
