@@ -5,11 +5,14 @@
    linear theory, decay rate, wall time.
 2. Dam break of Lobovsky et al. (2014): column 0.6 m x 0.3 m in a 1.61 m tank,
    pressure at the probe (1.61 m, 3 mm) against lobovsky_exp_data_p1.dat:
-   impact time, peak and the mean over the plateau after the impact.
+   impact time, peak and the mean over the plateau after the impact. The data
+   file's header gives T = t sqrt(2 g/H); the impact times agree only with
+   T = t sqrt(g/H), so both readings are reported.
 
 Writes benchmarks/results/sph_validation.json. Not a test: figures only."""
 
 import json
+import sys
 import time
 from pathlib import Path
 
@@ -68,16 +71,22 @@ def lobovsky(resolution=20):
         P.append(s.pressures([1.61 - 0.5 * s.lattice.dx_x], [0.003])[0] / (1000 * G * H))
     T, P = np.array(T), np.array(P)
     hit = lambda tt, pp: float(tt[np.argmax(pp > 0.2)])  # noqa: E731
-    plateau = lambda tt, pp: float(np.mean(pp[(tt > 3.5) & (tt < 5.5)]))  # noqa: E731
-    return {"resolution": resolution, "particles": s.nf, "wall_s": time.perf_counter() - t0,
-            "impact_T_sph": hit(T, P), "impact_T_exp": hit(exp[:, 0], exp[:, 1]),
-            "peak_sph": float(P.max()), "peak_exp": float(exp[:, 1].max()),
-            "plateau_sph": plateau(T, P), "plateau_exp": plateau(exp[:, 0], exp[:, 1])}
+    out = {"resolution": resolution, "particles": s.nf, "wall_s": time.perf_counter() - t0,
+           "impact_T_exp": hit(exp[:, 0], exp[:, 1]), "peak_sph": float(P.max()),
+           "peak_exp": float(exp[:, 1].max())}
+    for name, Ts in (("sqrt_2g_over_H", T), ("sqrt_g_over_H", T / np.sqrt(2.0))):
+        t_hit = hit(Ts, P)
+        window = lambda tt, t0: (tt > t0 + 0.3) & (tt < t0 + 2.0)  # noqa: E731  after the impact spike
+        e_hit = out["impact_T_exp"]
+        out[name] = {"impact_T_sph": t_hit,
+                     "plateau_sph": float(np.mean(P[window(Ts, t_hit)])),
+                     "plateau_exp": float(np.mean(exp[window(exp[:, 0], e_hit), 1]))}
+    return out
 
 
 def main():
     out = {"standing_wave": [], "lobovsky": None}
-    for eod in (2.0, 1.5):
+    for eod in (() if "--lobovsky" in sys.argv else (2.0, 1.5)):
         for cfl in (0.5, 1.0, 1.5, 2.0):
             r = standing_wave(eod, cfl)
             out["standing_wave"].append(r)
