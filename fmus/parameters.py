@@ -45,7 +45,7 @@ SPH_PARAMETERS = TANK_PARAMETERS + (
     ("resolution", "sph.resolution", 10.0, "particles over the depth, h/dx"),
     ("sph_viscosity", "sph.viscosity", 2.4e-4, "SPH viscosity nu_sph [m^2/s]"),
     ("eps_over_dx", "sph.eps_over_dx", 2.0, "smoothing length / particle spacing"),
-    ("cfl", "sph.cfl", 1.0, "CFL number, dt = cfl eps/c0"),
+    ("cfl", "sph.cfl", 1.5, "CFL number, dt = cfl eps/c0"),
     ("sound_speed", "sph.sound_speed", 0.0, "c0 [m/s]; 0: 10 sqrt(gravity_bound h)"),
     ("gravity_bound", "sph.gravity_bound", 9.81, "largest effective gravity of the motion [m/s^2]"),
     ("with_roll", "motion.roll", 0, "1: evaluate the rotational body-force terms"),

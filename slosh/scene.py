@@ -158,7 +158,7 @@ class SphSpec:
     resolution: float = 10.0   # h/dx
     viscosity: float = 2.4e-4  # nu_sph [m^2/s]
     eps_over_dx: float = 2.0   # smoothing length / particle spacing
-    cfl: float = 1.0           # dt = cfl eps/c0
+    cfl: float = 1.5           # dt = cfl eps/c0
     sound_speed: float = 0.0   # c0 [m/s]; 0: 10 sqrt(g_max h)
     block: tuple = ()          # (width, height) [m] of a dam-break block at the left wall; empty: a layer
     snapshot_interval: float = 0.0  # [s] between VTK particle snapshots; 0: none
@@ -348,7 +348,7 @@ def sph_from_dict(d, tank: Tank, fluid: Fluid) -> SphSpec:
     spec = SphSpec(sp.num("resolution", 10.0, lo=2.0, hi=400.0, lo_open=False, hi_open=False),
                    sp.num("viscosity", 2.4e-4, lo=0.0, lo_open=False),
                    sp.num("eps_over_dx", 2.0, lo=1.0, hi=3.0, lo_open=False, hi_open=False),
-                   sp.num("cfl", 1.0, lo=0.0, hi=2.0, hi_open=False),
+                   sp.num("cfl", 1.5, lo=0.0, hi=2.0, hi_open=False),
                    sp.num("sound_speed", 0.0, lo=0.0, lo_open=False),
                    tuple(float(b) for b in block),
                    sp.num("snapshot_interval", 0.0, lo=0.0, lo_open=False))

@@ -21,7 +21,7 @@ class SPHConfig:
     nu_sph: float = 2.4e-4
     resolution: float = 10.0
     eps_over_dx: float = 2.0
-    cfl: float = 1.0
+    cfl: float = 1.5
     c0: float = 0.0
     g_max: float = 9.81
     delta: float = 0.1
