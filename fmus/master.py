@@ -17,7 +17,9 @@ from fmus.parameters import KINEMATICS, modal_values, motion_values, sph_values
 from fmus.progress import Progress
 from fmus.slave import FmuStepRefused, Slave
 
-SOLVER_FMUS = {"modal": ("ModalSloshing", modal_values), "sph": ("SPHSloshing", sph_values)}
+# solver -> (FMU, parameter values from the scene and the snapshot folder)
+SOLVER_FMUS = {"modal": ("ModalSloshing", lambda scene, snapshot_dir: modal_values(scene)),
+               "sph": ("SPHSloshing", sph_values)}
 
 
 @dataclass
@@ -55,8 +57,7 @@ def cosimulate(scene, fmu_paths: dict, signals_csv=None, t_end=None, progress=No
     slaves = [("motion", Slave(fmu_paths["TankMotion"], "motion"), motion_values(scene))]
     for s in scene.run.solvers:
         fmu_name, values = SOLVER_FMUS[s]
-        params = values(scene, snapshot_dir) if s == "sph" else values(scene)
-        slaves.append((s, Slave(fmu_paths[fmu_name], s), params))
+        slaves.append((s, Slave(fmu_paths[fmu_name], s), values(scene, snapshot_dir)))
     motion = slaves[0][1]
     solvers = [sl for _, sl, _ in slaves[1:]]
     columns = ["time"] + [f"{name}.{v}" for name, sl, _ in slaves for v in sl.outputs]

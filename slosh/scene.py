@@ -204,8 +204,9 @@ class Scene:
         for d in (m.sway, m.heave):
             if d is not None:
                 bound += d.amplitude * d.omega**2
-        if m.roll is not None:
-            bound += (d := m.roll).amplitude * d.omega**2 * r + (d.amplitude * d.omega) ** 2 * r
+        if m.roll is not None:  # Euler and centrifugal terms at the farthest point, DESIGN section 3
+            th, w = m.roll.amplitude, m.roll.omega
+            bound += th * w**2 * r + (th * w) ** 2 * r
         return bound
 
     def sph_config(self):
