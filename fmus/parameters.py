@@ -52,6 +52,7 @@ SPH_PARAMETERS = TANK_PARAMETERS + (
     ("block_width", "sph.block[0]", 0.0, "dam-break block width [m]; 0: a layer of depth h"),
     ("block_height", "sph.block[1]", 0.0, "dam-break block height [m]"),
     ("snapshot_interval", "sph.snapshot_interval", 0.0, "VTK snapshot interval [s]; 0: none"),
+    ("settle", "sph.settle", 0.5, "damped settling of a layer at rest before t = 0 [s]"),
     ("snapshot_dir", "sph.snapshot_dir", "", "folder of the VTK snapshots"),
 )
 DIAGNOSTIC_OUTPUTS = ("particles", "time_step", "rho_min", "rho_max", "kinetic_energy", "steps")
@@ -95,7 +96,7 @@ def sph_values(scene: Scene, snapshot_dir="") -> dict:
             "cfl": sp.cfl, "sound_speed": sp.sound_speed, "gravity_bound": scene.gravity_bound(),
             "with_roll": int(scene.motion_config().has_roll),
             "block_width": sp.block[0] if sp.block else 0.0, "block_height": sp.block[1] if sp.block else 0.0,
-            "snapshot_interval": sp.snapshot_interval, "snapshot_dir": str(snapshot_dir)}
+            "snapshot_interval": sp.snapshot_interval, "settle": sp.settle, "snapshot_dir": str(snapshot_dir)}
 
 
 def motion_section(p) -> dict:

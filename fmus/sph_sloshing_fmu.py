@@ -46,7 +46,7 @@ class SPHSloshing(Fmi2Slave):
             sp = sph_from_dict({"resolution": p["resolution"], "viscosity": p["sph_viscosity"],
                                 "eps_over_dx": p["eps_over_dx"], "cfl": p["cfl"],
                                 "sound_speed": p["sound_speed"], "block": block,
-                                "snapshot_interval": p["snapshot_interval"]}, tank, fluid)
+                                "snapshot_interval": p["snapshot_interval"], "settle": p["settle"]}, tank, fluid)
             if not p["gravity_bound"] > 0.0:
                 raise SceneError("sph.gravity_bound", f"must be > 0 m/s^2, got {p['gravity_bound']}")
             cfg = SPHConfig(length=tank.length, height=tank.height, depth=fluid.depth, breadth=tank.breadth,
@@ -54,7 +54,8 @@ class SPHSloshing(Fmi2Slave):
                             eps_over_dx=sp.eps_over_dx, cfl=sp.cfl, c0=sp.sound_speed,
                             g_max=p["gravity_bound"], axis=(p["roll_axis_x"], p["roll_axis_y"]),
                             with_roll=bool(p["with_roll"]),
-                            block_width=block[0] if block else 0.0, block_height=block[1] if block else 0.0)
+                            block_width=block[0] if block else 0.0, block_height=block[1] if block else 0.0,
+                            settle=sp.settle)
             self._interval = sp.snapshot_interval
             self._dir = Path(p["snapshot_dir"] or ".")
             self._solver = SPHSolver(cfg, [x * tank.length for x in PROBE_OUTPUTS.values()])

@@ -162,6 +162,7 @@ class SphSpec:
     sound_speed: float = 0.0   # c0 [m/s]; 0: 10 sqrt(g_max h)
     block: tuple = ()          # (width, height) [m] of a dam-break block at the left wall; empty: a layer
     snapshot_interval: float = 0.0  # [s] between VTK particle snapshots; 0: none
+    settle: float = 0.5        # [s] of damped settling of a layer before t = 0 (0 for a block)
 
 
 @dataclass(frozen=True)
@@ -218,7 +219,8 @@ class Scene:
                          resolution=sp.resolution, eps_over_dx=sp.eps_over_dx, cfl=sp.cfl,
                          c0=sp.sound_speed, g_max=self.gravity_bound(), axis=self.motion.axis,
                          with_roll=self.motion_config().has_roll,
-                         block_width=blk[0] if blk else 0.0, block_height=blk[1] if blk else 0.0)
+                         block_width=blk[0] if blk else 0.0, block_height=blk[1] if blk else 0.0,
+                         settle=sp.settle)
 
     def modal_config(self):
         from modal_core import ModalConfig
@@ -352,7 +354,10 @@ def sph_from_dict(d, tank: Tank, fluid: Fluid) -> SphSpec:
                    sp.num("cfl", 1.5, lo=0.0, hi=2.0, hi_open=False),
                    sp.num("sound_speed", 0.0, lo=0.0, lo_open=False),
                    tuple(float(b) for b in block),
-                   sp.num("snapshot_interval", 0.0, lo=0.0, lo_open=False))
+                   sp.num("snapshot_interval", 0.0, lo=0.0, lo_open=False),
+                   sp.num("settle", 0.0 if block else 0.5, lo=0.0, lo_open=False))
+    if block and spec.settle > 0.0:
+        raise SceneError(sp.name("settle"), "must be 0 with a dam-break block (it would collapse while settling)")
     sp.finish()
     return spec
 

@@ -7,14 +7,18 @@ the MLS matrix is ill-conditioned; zero pressure and velocity where the
 mirror point is dry, i.e. its fluid fraction, the Shepard sum over kappa (the
 kernel mass inside the tank there), is below 5%). Ghosts keep the lattice
 volume everywhere, so the wall is present above the free surface too (run-up
-sheets). Measured cost of this choice: where the free surface meets a wall,
-the dry ghosts complete the kernel of the surface particles on the wall side
-only, and the liquid settles about 0.25 dx lower along the wall (still water:
--2.4% of h at the wall probe at h/dx = 10, -1.2% at 20; a static, first-order
-offset). Making ghost volumes follow the mirror's fluid fraction removes that
-offset but opens the wall at the free surface: particles then leak out on a
-run-up, and in still water the liquid creeps up the walls.
-Then, with f the body force at the wall and n the outward normal:
+sheets) in the continuity equation and the viscosity. In the pressure term a
+ghost's pair pressure is weighted by the wetness of its mirror point on the end walls and in the
+corners, PW = clip((fraction - 0.2)/0.3, 0, 1) (bottom and roof ghosts keep full
+weight: a thin sheet running over the bottom is carried by it; with the weight
+there, the Martin & Moyce front ran 18% ahead instead of 11%). With full
+weight on the end walls, the dry ghosts above
+the surface complete the kernel of the surface particles on the wall side
+only, and push them off the wall-surface corner (still water: the liquid sat
+0.25 dx lower along the walls, -2.4% of h at h/dx = 10); with the weight, the
+wall probe stays within 1% of h. Measured alternatives: a sharp switch at 50%
+lets the surface creep up the walls, at 30% leaves a -1% offset; volumes
+weighted by the fraction open the wall (particles leaked on a run-up).
   - free slip: the velocity component normal to the wall is reversed
     (both components in a corner), the tangential one kept;
   - Neumann dp/dn = rho f.n: p_ghost = p_mirror + rho_mirror f.(r_ghost - r_mirror),
@@ -27,6 +31,7 @@ import numpy as np
 from sph_core.eos import density
 
 DRY = 0.05            # mirror points with a fluid fraction below 5% are dry
+WET_FROM, WET_FULL = 0.2, 0.5  # pressure weight of a ghost: 0 below, 1 above these fractions
 MLS_CONDITION = 1e-3  # det(A)/(A00 A11 A22) below this: fall back to Shepard
 
 
@@ -54,9 +59,9 @@ def _solve3(a, b, det):
 
 @nb.njit(cache=True, parallel=True)
 def update_ghosts(nf, mx, my, flip_x, flip_y, kappa, start, nbr, wij, X, Y, U, V, R, P, VOL,
-                  GX, GY, fxw, fyw, rho0, c0):
-    """Set R, P, U, V, GX, GY (grad rho) of the ghosts (indices nf + k) from their
-    mirror points; kappa is the kernel mass inside the tank at each mirror point,
+                  GX, GY, fxw, fyw, rho0, c0, PW):
+    """Set R, P, U, V, GX, GY (grad rho) and PW (pressure weight) of the ghosts
+    (indices nf + k) from their mirror points; kappa is the kernel mass inside the tank at each mirror point,
     (fxw, fyw) the body force at the wall point."""
     ng = mx.size
     for k in nb.prange(ng):
@@ -104,6 +109,7 @@ def update_ghosts(nf, mx, my, flip_x, flip_y, kappa, start, nbr, wij, X, Y, U, V
                 um = bu[0] / a[0, 0]
                 vm = bv[0] / a[0, 0]
         i = nf + k
+        PW[i] = min(1.0, max(0.0, (fraction - WET_FROM) / (WET_FULL - WET_FROM))) if flip_x[k] else 1.0
         fx = fxw[k]
         fy = fyw[k]
         pm = max(pm, 0.0)  # no tension from extrapolation above the free surface

@@ -11,7 +11,9 @@ class SPHConfig:
     resolution h/dx; eps_over_dx the smoothing length in particle spacings;
     cfl in dt = cfl eps/c0; c0 [m/s] (0: 10 sqrt(g_max h), paper II); g_max
     [m/s^2] the largest effective gravity of the scene; the initial fluid
-    region is a layer of depth h, or a block (width x height at the left wall)."""
+    region is a layer of depth h, or a block (width x height at the left wall);
+    a layer may first settle at rest for `settle` seconds with its velocities
+    damped, so that the discrete surface starts in equilibrium."""
 
     length: float
     height: float
@@ -29,6 +31,7 @@ class SPHConfig:
     with_roll: bool = False
     block_width: float = 0.0   # 0: a layer over the whole length
     block_height: float = 0.0
+    settle: float = 0.0        # [s] of damped settling at rest before t = 0 (layers only)
     g: float = 9.81
 
     @property

@@ -16,8 +16,10 @@ from sph_core.viscosity import pi_ij
 
 @nb.njit(cache=True, parallel=True)
 def fluid_rhs(nf, start, nbr, gx, gy, X, Y, U, V, R, P, VOL, GX, GY, FX, FY,
-              delta, eps, c0, alpha, rho0, drho, du, dv):
-    """Fill drho, du, dv of the fluid particles i < nf; FX, FY is the body force."""
+              delta, eps, c0, alpha, rho0, drho, du, dv, PW):
+    """Fill drho, du, dv of the fluid particles i < nf; FX, FY is the body force;
+    PW weights the pair pressure of each neighbour (1 for fluid, the wetness of
+    a ghost's mirror point, boundary.py)."""
     kd = delta * eps * c0
     kv = alpha * eps * c0 * rho0
     for i in nb.prange(nf):
@@ -40,7 +42,7 @@ def fluid_rhs(nf, start, nbr, gx, gy, X, Y, U, V, R, P, VOL, GX, GY, FX, FY,
             uy = V[j] - V[i]
             div += ux * wx + uy * wy
             dif += psi_dot_grad(R[j] - R[i], rx, ry, r2, GX[i] + GX[j], GY[i] + GY[j], wx, wy)
-            pij = P[i] + P[j]
+            pij = (P[i] + P[j]) * PW[j]
             px += pij * wx
             py += pij * wy
             vis = pi_ij(ux, uy, rx, ry, r2)

@@ -85,6 +85,7 @@ class SPHSolver:
         self.VOL = np.full(n, vol_ghost)  # fluid entries are m/rho, set at every stage
         self.kappa_mirror = kernel_mass_table(self.mx, self.my, cfg.length, cfg.height, cfg.eps)
         self.GX, self.GY = np.zeros(n), np.zeros(n)
+        self.PW = np.ones(n)  # pressure weight: 1 for fluid, mirror wetness for ghosts
         self.FX, self.FY = np.zeros(nf), np.zeros(nf)
         self.wall_x, self.wall_y = 0.5 * (gx + self.mx), 0.5 * (gy + self.my)
         self.FXW, self.FYW = np.zeros(ng), np.zeros(ng)
@@ -104,9 +105,25 @@ class SPHSolver:
         self.kin = np.zeros(9)
         self.t = 0.0
         self.steps = 0
+        self.settle_steps = 0
         self.pairs = 0  # neighbour pairs evaluated, for throughput figures
         self._set_wall_force()
+        if cfg.settle > 0.0:
+            self.settle(cfg.settle)
 
+    def settle(self, duration: float) -> None:
+        """Relax the initial layer at rest (gravity only) for `duration` seconds,
+        damping the velocities with the time constant duration/10 and zeroing
+        them at the end: the lattice's surface rows are not in discrete
+        equilibrium (they start falling at ~0.16 g) and would otherwise carry
+        a start-up transient into the run. Time and step count stay at 0."""
+        n = max(1, int(np.ceil(duration / self.dt)))
+        damp = np.exp(-self.dt / (duration / 10.0))
+        for _ in range(n):
+            self.rk.step(self.S, self.dt, self.rhs)
+            self.S[2:4] *= damp
+        self.S[2:4] = 0.0
+        self.settle_steps = n
     # --- right-hand side -------------------------------------------------
     def _set_wall_force(self):
         c = self.cfg
@@ -121,7 +138,7 @@ class SPHSolver:
         m = self.nl_mirror.build(self.grid, self.mx, self.my, self.X, self.Y, nf)
         update_ghosts(nf, self.mx, self.my, self.flip_x, self.flip_y, self.kappa_mirror, m.start, m.nbr, m.w, self.X, self.Y,
                       self.U, self.V, self.R, self.P, self.VOL, self.GX, self.GY, self.FXW, self.FYW,
-                      c.density, self.c0)
+                      c.density, self.c0, self.PW)
         f = self.nl_fluid.build(self.grid, self.X[:nf], self.Y[:nf], self.X, self.Y, nf + self.ng)
         renormalize(nf, f.start, f.nbr, f.gx, f.gy, self.X, self.Y, self.R, self.VOL, self.GX, self.GY,
                     self.LAM, self.L11, self.L12, self.L21, self.L22)
@@ -135,7 +152,7 @@ class SPHSolver:
         f = self.nl_fluid
         fluid_rhs(nf, f.start, f.nbr, f.gx, f.gy, self.X, self.Y, self.U, self.V, self.R, self.P, self.VOL,
                   self.GX, self.GY, self.FX, self.FY, c.delta, c.eps, self.c0, c.alpha, c.density,
-                  d[4], d[2], d[3])
+                  d[4], d[2], d[3], self.PW)
         add_wall_guard(nf, s[0], s[1], c.length, c.height, self.lattice.dx_y, self.c0, d[2], d[3])
         d[0, :] = s[2]
         d[1, :] = s[3]

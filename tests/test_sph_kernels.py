@@ -66,14 +66,14 @@ def test_density_diffusion_vanishes_for_a_linear_density():
     z = np.zeros(n)
     drho, du, dv = np.zeros(n), np.zeros(n), np.zeros(n)
     fluid_rhs(n, nl.start, nl.nbr, nl.gx, nl.gy, x, y, z, z, rho, c0**2 * (rho - 1000), vol, o["GX"], o["GY"],
-              z, z, 0.1, eps, c0, 0.0, 1000.0, drho, du, dv)
+              z, z, 0.1, eps, c0, 0.0, 1000.0, drho, du, dv, np.ones(n))
     scale = 0.1 * eps * c0 * np.hypot(3.0, 7.0) / eps
     assert np.abs(drho).max() < 1e-9 * scale
     # and it is not zero for a density bump: the term really diffuses
     bump = rho + 5.0 * np.exp(-((x - 0.12) ** 2 + (y - 0.12) ** 2) / 0.02**2)
     nl, o = neighbour_sums(x, y, bump, vol, eps)
     fluid_rhs(n, nl.start, nl.nbr, nl.gx, nl.gy, x, y, z, z, bump, c0**2 * (bump - 1000), vol, o["GX"], o["GY"],
-              z, z, 0.1, eps, c0, 0.0, 1000.0, drho, du, dv)
+              z, z, 0.1, eps, c0, 0.0, 1000.0, drho, du, dv, np.ones(n))
     assert drho[np.argmax(bump)] < -1.0
 
 

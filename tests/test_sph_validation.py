@@ -20,14 +20,10 @@ def report(name, **values):
 
 
 def test_still_water_stays_still():
-    """Scene `still` for 5 s at h/dx = 12. Issue tolerances, met: bottom pressure
-    within 1% of rho g h away from the walls; speeds below 1% of sqrt(g h) once
-    the start-up transient of the wall-surface corners has passed (t > 0.5 s);
-    probes at x/L = 0.5, 0.95 and 0.99 below 1% of h; no particle lost or outside.
-    Not met, and bounded here by the measured values: the wall probe x/L = 1
-    reads the static settling of the liquid along the walls (boundary.py):
-    -2.1% of h at this resolution (first order in dx), bound 3%; the start-up
-    transient peaks at 4.6% of sqrt(g h), bound 6%."""
+    """Scene `still` for 5 s at h/dx = 12, after the scene's default 0.5 s of
+    damped settling. Issue tolerances: bottom pressure within 1% of rho g h
+    away from the walls, speeds below 1% of sqrt(g h), probe elevations at
+    x/L = 0.5, 0.95, 0.99 and 1 below 1% of h, no particle lost or outside."""
     scene = load_scene("still", ["sph.resolution=12"])
     cfg = scene.sph_config()
     L, h = cfg.length, cfg.depth
@@ -55,18 +51,17 @@ def test_still_water_stays_still():
            eta_099=eta_max[2] / h, eta_100=eta_max[3] / h)
     assert s.nf == n0
     assert err_p < 0.01
-    assert speed_after < 0.01 * c
-    assert speed_start < 0.06 * c
-    assert np.all(eta_max[:3] < 0.01 * h)
-    assert eta_max[3] < 0.03 * h
+    assert max(speed_start, speed_after) < 0.01 * c
+    assert np.all(eta_max < 0.01 * h)
 
 
 def test_standing_wave_frequency_and_decay():
     """Mode 1 of a tank L = 0.2 m, h = 0.1 m (kh = pi/2) at h/dx = 20, started
     from the linear velocity field of a standing wave of amplitude 0.05 h.
     Frequency within 2% of linear theory sqrt(g k tanh(k h)) (issue tolerance);
-    the amplitude decay rate is reported against 2 nu_sph k^2 (DESIGN: beta_sph
-    = 4 nu_sph k^2 for the energy-like coefficient) and must lie within a factor 2."""
+    the amplitude decays at beta_sph/2 = 2 nu_sph k^2 (paper II, after Antuono
+    et al. 2011, free-slip walls) within 25%: the bulk viscosity is the
+    scheme's own, the density diffusion and the walls add or take a little."""
     L, h, a, nu = 0.2, 0.1, 0.005, 2.0e-4
     cfg = SPHConfig(length=L, height=0.16, depth=h, breadth=0.1, nu_sph=nu, resolution=20)
     k = np.pi / L
@@ -90,7 +85,7 @@ def test_standing_wave_frequency_and_decay():
     report("standing wave", omega_sph=w_sph, omega_linear=w, rel_err=w_sph / w - 1,
            decay_rate=rate, two_nu_k2=2 * nu * k**2, first_amplitude_over_a=peaks[0] / a)
     assert w_sph == pytest.approx(w, rel=0.02)
-    assert 0.5 * 2 * nu * k**2 < rate < 2.0 * 2 * nu * k**2
+    assert rate == pytest.approx(2 * nu * k**2, rel=0.25)
 
 
 def test_dam_break_front_against_martin_and_moyce():
