@@ -39,6 +39,10 @@ BAD = [
     (["motion.roll.amplitude=2.0", "motion.roll.omega=1.0"], "motion.roll.amplitude", "pi/2"),
     (["sph.resolution=1"], "sph.resolution", "[2, 400]"),
     (["motion.ramp.duration=-1"], "motion.ramp.duration", "[0, inf)"),
+    (["sph.cfl=3"], "sph.cfl", "(0, 2]"),
+    (["sph.eps_over_dx=0.5"], "sph.eps_over_dx", "[1, 3]"),
+    (["sph.block=[2.0, 0.1]"], "sph.block", "tank.length"),
+    (["sph.block=[0.1, 0.1]", "sph.settle=0.5"], "sph.settle", "must be 0"),
 ]
 
 
