@@ -18,7 +18,10 @@ only, and push them off the wall-surface corner (still water: the liquid sat
 0.25 dx lower along the walls, -2.4% of h at h/dx = 10); with the weight, the
 wall probe stays within 1% of h. Measured alternatives: a sharp switch at 50%
 lets the surface creep up the walls, at 30% leaves a -1% offset; volumes
-weighted by the fraction open the wall (particles leaked on a run-up).
+weighted by the fraction open the wall (particles leaked on a run-up). A
+particle that approaches a ghost gets that ghost's full pressure back in
+proportion to its approach speed over 0.01 c0 (forces.py): without this, the
+Lobovsky dam break pushed a particle through the end wall at its impact.
   - free slip: the velocity component normal to the wall is reversed
     (both components in a corner), the tangential one kept;
   - Neumann dp/dn = rho f.n: p_ghost = p_mirror + rho_mirror f.(r_ghost - r_mirror),

@@ -9,6 +9,7 @@
 with r_ji = r_j - r_i and the sums over fluid and ghost neighbours."""
 
 import numba as nb
+import numpy as np
 
 from sph_core.diffusion import psi_dot_grad
 from sph_core.viscosity import pi_ij
@@ -19,7 +20,8 @@ def fluid_rhs(nf, start, nbr, gx, gy, X, Y, U, V, R, P, VOL, GX, GY, FX, FY,
               delta, eps, c0, alpha, rho0, drho, du, dv, PW):
     """Fill drho, du, dv of the fluid particles i < nf; FX, FY is the body force;
     PW weights the pair pressure of each neighbour (1 for fluid, the wetness of
-    a ghost's mirror point, boundary.py)."""
+    a ghost's mirror point, boundary.py), raised smoothly to 1 for a ghost that
+    particle i approaches faster than 0.01 c0 (walls resist impacts in full)."""
     kd = delta * eps * c0
     kv = alpha * eps * c0 * rho0
     for i in nb.prange(nf):
@@ -42,7 +44,11 @@ def fluid_rhs(nf, start, nbr, gx, gy, X, Y, U, V, R, P, VOL, GX, GY, FX, FY,
             uy = V[j] - V[i]
             div += ux * wx + uy * wy
             dif += psi_dot_grad(R[j] - R[i], rx, ry, r2, GX[i] + GX[j], GY[i] + GY[j], wx, wy)
-            pij = (P[i] + P[j]) * PW[j]
+            pw = PW[j]
+            if pw < 1.0:  # a ghost that i approaches resists with up to its full pressure
+                approach = -(ux * rx + uy * ry) / (np.sqrt(r2) * 0.01 * c0)
+                pw += (1.0 - pw) * min(1.0, max(0.0, approach))
+            pij = (P[i] + P[j]) * pw
             px += pij * wx
             py += pij * wy
             vis = pi_ij(ux, uy, rx, ry, r2)
