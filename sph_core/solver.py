@@ -107,6 +107,7 @@ class SPHSolver:
         self.steps = 0
         self.settle_steps = 0
         self.pairs = 0  # neighbour pairs evaluated, for throughput figures
+        self._observed = -1  # step count at which stages (1)-(4) last ran on self.S
         self._set_wall_force()
         if cfg.settle > 0.0:
             self.settle(cfg.settle)
@@ -124,6 +125,8 @@ class SPHSolver:
             self.S[2:4] *= damp
         self.S[2:4] = 0.0
         self.settle_steps = n
+        self._observed = -1
+
     # --- right-hand side -------------------------------------------------
     def _set_wall_force(self):
         c = self.cfg
@@ -178,9 +181,16 @@ class SPHSolver:
         self.t = t + dt
 
     # --- observables -----------------------------------------------------
+    def _observe(self):
+        """Stages (1)-(4) on the current state, once per state: probes, pressures,
+        loads and the free surface share them (S changes only in advance/settle)."""
+        if self._observed != self.steps:
+            self._prepare(self.S)
+            self._observed = self.steps
+
     def elevations(self) -> np.ndarray:
         """eta [m] at the probes given at construction."""
-        self._prepare(self.S)
+        self._observe()
         q = self.nl_probe.build(self.grid, self.qx, self.qy, self.X, self.Y, self.nf)
         out = np.zeros(self.probes_x.size)
         probe_elevations(q.start, q.w, q.nbr, self.VOL, self.kappa, self.n_per_probe,
@@ -191,7 +201,7 @@ class SPHSolver:
         """Pressure [Pa] at points (px, py): Shepard interpolation of the fluid
         particles' pressures, sum p_j W V_j / sum W V_j (0 where no fluid is near)."""
         px, py = np.atleast_1d(np.asarray(px, float)), np.atleast_1d(np.asarray(py, float))
-        self._prepare(self.S)
+        self._observe()
         q = NeighbourList(px.size, self.cfg.eps, per_point=64).build(self.grid, px, py, self.X, self.Y, self.nf)
         out = np.zeros(px.size)
         shepard(q.start, q.nbr, q.w, self.P, self.VOL, out)
@@ -200,13 +210,14 @@ class SPHSolver:
     def loads(self):
         """(force_x [N], force_y [N], moment [N m]) of the liquid on the tank."""
         self.rhs(self.S, self.D)
+        self._observed = self.steps
         c = self.cfg
         return liquid_loads(self.S[0], self.S[1], self.mass, self.FX, self.FY, self.D[2], self.D[3],
                             c.axis[0], c.axis[1], c.breadth)
 
     def free_surface(self) -> np.ndarray:
         """Free-surface flag of each fluid particle (Marrone et al. 2010)."""
-        self._prepare(self.S)
+        self._observe()
         f = self.nl_fluid
         flag = np.zeros(self.nf, dtype=np.bool_)
         detect_free_surface(self.nf, f.start, f.nbr, f.gx, f.gy, self.X, self.Y, self.VOL, self.LAM,
