@@ -91,6 +91,9 @@ def refuse(slave, message):
     log_error(slave, message)
 
 
-def non_finite_inputs(slave):
-    """Names of the kinematics inputs that are NaN or infinite."""
-    return [n for n in KINEMATICS if not math.isfinite(getattr(slave, n))]
+def inputs_finite(slave, t) -> bool:
+    """False (and logged at fmi2Error, naming them) if kinematics inputs are NaN or infinite."""
+    bad = [n for n in KINEMATICS if not math.isfinite(getattr(slave, n))]
+    if bad:
+        log_error(slave, f"non-finite inputs {bad} at t = {t:g} s; step refused, state unchanged")
+    return not bad

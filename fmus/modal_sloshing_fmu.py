@@ -63,9 +63,7 @@ class ModalSloshing(Fmi2Slave):
         return v
 
     def _step(self, t, dt):
-        bad = adapter.non_finite_inputs(self)
-        if bad:
-            adapter.log_error(self, f"non-finite inputs {bad} at t = {t:g} s; step refused, state unchanged")
+        if not adapter.inputs_finite(self, t):
             return False
         saved = self._solver.y.copy()
         self._solver.advance(t, dt, [getattr(self, n) for n in KINEMATICS])

@@ -67,9 +67,9 @@ class SPHSloshing(Fmi2Slave):
 
     def _publish(self):
         s = self._solver
-        for name, value in zip(PROBE_OUTPUTS, s.elevations()):
+        for name, value in zip(LOAD_OUTPUTS, s.loads()):  # first: its stages serve the probes too
             setattr(self, name, float(value))
-        for name, value in zip(LOAD_OUTPUTS, s.loads()):
+        for name, value in zip(PROBE_OUTPUTS, s.elevations()):
             setattr(self, name, float(value))
         d = s.diagnostics()
         self.particles, self.time_step, self.steps = float(d["particles"]), d["dt"], float(d["steps"])
@@ -83,9 +83,7 @@ class SPHSloshing(Fmi2Slave):
     def _step(self, t, dt):
         from sph_core import SPHFailure
 
-        bad = adapter.non_finite_inputs(self)
-        if bad:
-            adapter.log_error(self, f"non-finite inputs {bad} at t = {t:g} s; step refused, state unchanged")
+        if not adapter.inputs_finite(self, t):
             return False
         try:
             self._solver.advance(t, dt, [getattr(self, n) for n in KINEMATICS])
