@@ -14,6 +14,7 @@ from pythonfmu import Boolean, Fmi2Causality, Fmi2Variability, Integer, Real, St
 from pythonfmu.enums import Fmi2Status
 
 from fmus.parameters import KINEMATICS
+from slosh.scene import G
 
 
 SOLVER_OUTPUT_DESCRIPTIONS = {
@@ -91,9 +92,99 @@ def refuse(slave, message):
     log_error(slave, message)
 
 
-def inputs_finite(slave, t) -> bool:
-    """False (and logged at fmi2Error, naming them) if kinematics inputs are NaN or infinite."""
+def inputs_usable(slave, t) -> bool:
+    """False, logged at fmi2Error, if kinematics inputs are NaN or infinite (named)
+    or the tank-normal effective gravity g cos(theta) + heave_acc cos(theta)
+    - sway_acc sin(theta) (DESIGN section 3) is <= 0: the liquid would leave the bottom."""
     bad = [n for n in KINEMATICS if not math.isfinite(getattr(slave, n))]
     if bad:
         log_error(slave, f"non-finite inputs {bad} at t = {t:g} s; step refused, state unchanged")
-    return not bad
+        return False
+    c, s = math.cos(slave.roll), math.sin(slave.roll)
+    geff = G * c + slave.heave_acc * c - slave.sway_acc * s
+    if geff <= 0.0:
+        log_error(slave, f"effective gravity {geff:.4g} m/s^2 <= 0 at t = {t:g} s (heave_acc = "
+                  f"{slave.heave_acc:.4g} m/s^2): the liquid would leave the tank bottom, which this solver "
+                  f"does not model; step refused, state unchanged")
+        return False
+    return True
+
+
+# --- FMU state (fmi2GetFMUstate / fmi2SetFMUstate / serialization) -------------
+# pythonfmu keeps the Python object returned by _get_fmu_state as the FMU state
+# and serializes it with the class's static _fmu_state_to_bytes. Each FMU class
+# binds the functions below; its STATE_ATTRS names the private attributes that
+# evolve during a run, and its solver (if any) provides state()/restore().
+
+def get_fmu_state(slave) -> dict:
+    """Variables, evolving private attributes and the solver state, as copies."""
+    solver = getattr(slave, "_solver", None)
+    return {"vars": {v.name: getattr(slave, v.name) for v in slave.vars.values()},
+            "private": {a: getattr(slave, a) for a in slave.STATE_ATTRS},
+            "solver": None if solver is None else solver.state()}
+
+
+def set_fmu_state(slave, state: dict) -> None:
+    """Restore a state from get_fmu_state. An instance that is not initialized,
+    or was initialized with other parameters, is first rebuilt from the
+    state's parameters (exit_initialization_mode)."""
+    try:
+        params = {n: state["vars"][n] for n in slave.PARAMETER_NAMES}
+        rebuild = state["private"]["_initialized"] and (
+            not slave._initialized or params != {n: getattr(slave, n) for n in params})
+        for name, value in state["vars"].items():
+            setattr(slave, name, value)
+        if rebuild:
+            slave._refusal = None
+            slave.exit_initialization_mode()
+        for name, value in state["private"].items():
+            setattr(slave, name, value)
+        if state["solver"] is not None and slave._refusal is None:
+            slave._solver.restore(state["solver"])
+    except Exception as exc:  # an FMU must not crash its host
+        refuse(slave, f"fmi2SetFMUstate failed: {exc}")
+
+
+def state_to_bytes(state: dict) -> bytes:
+    """Serialize without pickle: arrays into an .npz archive, the rest as JSON."""
+    import io
+    import json
+
+    import numpy as np
+
+    arrays = {}
+
+    def encode(node):
+        if isinstance(node, dict):
+            return {k: encode(v) for k, v in node.items()}
+        if isinstance(node, np.ndarray):
+            key = f"a{len(arrays)}"
+            arrays[key] = node
+            return {"__array__": key}
+        if isinstance(node, np.generic):
+            return node.item()
+        return node
+
+    meta = json.dumps(encode(state)).encode("utf-8")
+    buf = io.BytesIO()
+    np.savez(buf, __meta__=np.frombuffer(meta, dtype=np.uint8), **arrays)
+    return buf.getvalue()
+
+
+def state_from_bytes(data: bytes) -> dict:
+    import io
+    import json
+
+    import numpy as np
+
+    with np.load(io.BytesIO(bytes(data)), allow_pickle=False) as z:
+        arrays = {k: z[k] for k in z.files}
+
+    def decode(node):
+        if isinstance(node, dict):
+            if set(node) == {"__array__"}:
+                return arrays[node["__array__"]].copy()
+            return {k: decode(v) for k, v in node.items()}
+        return node
+
+    return decode(json.loads(arrays.pop("__meta__").tobytes().decode("utf-8")))

@@ -59,7 +59,8 @@ def build_fmus(out_dir, names=tuple(SCRIPTS)) -> dict:
         with tempfile.TemporaryDirectory(prefix="slosh_fmu_") as tmp:
             script = Path(tmp) / SCRIPTS[name]
             shutil.copy2(HERE / SCRIPTS[name], script)
-            fmu = Path(FmuBuilder.build_FMU(script, dest=out))
+            fmu = Path(FmuBuilder.build_FMU(script, dest=out, canGetAndSetFMUstate=True,
+                                                 canSerializeFMUstate=True))
         _rewrite_description(fmu)
         paths[name] = fmu
     return paths

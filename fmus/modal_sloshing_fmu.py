@@ -19,9 +19,17 @@ class ModalSloshing(Fmi2Slave):
     author = "slosh"
     description = "Boussinesq modal sloshing model (Antuono et al., eqs. III.3-III.9)"
 
+    STATE_ATTRS = ("_refusal", "_initialized", "_warned")
+    PARAMETER_NAMES = tuple(spec[0] for spec in MODAL_PARAMETERS)
+    _get_fmu_state = adapter.get_fmu_state
+    _set_fmu_state = adapter.set_fmu_state
+    _fmu_state_to_bytes = staticmethod(adapter.state_to_bytes)
+    _fmu_state_from_bytes = staticmethod(adapter.state_from_bytes)
+
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self._refusal = None
+        self._initialized = False
         self._solver = None
         self._warned = False
         adapter.register_parameters(self, MODAL_PARAMETERS)
@@ -31,6 +39,7 @@ class ModalSloshing(Fmi2Slave):
 
     def exit_initialization_mode(self):
         from modal_core import ModalConfig, ModalSolver
+        from modal_core.coefficients import range_warnings
         from slosh.scene import SceneError, modal_from_dict
 
         p = adapter.parameter_values(self, MODAL_PARAMETERS)
@@ -43,7 +52,10 @@ class ModalSloshing(Fmi2Slave):
                 viscosity=fluid.viscosity, density=fluid.density, modes=modal.modes, dt=modal.dt,
                 axis=(p["roll_axis_x"], p["roll_axis_y"]), steepness_limit=modal.steepness_limit))
             self._x = [x * tank.length for x in PROBE_OUTPUTS.values()]
+            for w in range_warnings(tank.length, tank.breadth, fluid.depth, fluid.viscosity):
+                self.log(w, Fmi2Status.warning)
             self._publish()
+            self._initialized = True
         except SceneError as exc:
             adapter.refuse(self, f"parameter {parameter_name(MODAL_PARAMETERS, exc.field)}: {exc}")
         except Exception as exc:
@@ -63,7 +75,7 @@ class ModalSloshing(Fmi2Slave):
         return v
 
     def _step(self, t, dt):
-        if not adapter.inputs_finite(self, t):
+        if not adapter.inputs_usable(self, t):
             return False
         saved = self._solver.y.copy()
         self._solver.advance(t, dt, [getattr(self, n) for n in KINEMATICS])

@@ -9,13 +9,14 @@ from fmus.compare import compare_run
 from fmus.master import SOLVER_FMUS, check_solvers_available, cosimulate
 
 
-def run_scene(scene, out_dir, t_end=None) -> dict:
+def run_scene(scene, out_dir, t_end=None, resume=False, should_stop=None) -> dict:
     check_solvers_available(scene.run.solvers)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     fmus = build_fmus(out / "fmus", ["TankMotion"] + [SOLVER_FMUS[s][0] for s in scene.run.solvers])
     snapshots = out / "snapshots" if scene.sph.snapshot_interval > 0 else ""
-    result = cosimulate(scene, fmus, signals_csv=out / "signals.csv", t_end=t_end, snapshot_dir=snapshots)
+    result = cosimulate(scene, fmus, signals_csv=out / "signals.csv", t_end=t_end, snapshot_dir=snapshots,
+                        resume=resume, should_stop=should_stop)
     report = compare_run(scene, result)
     (out / "comparison.json").write_text(json.dumps(report, indent=2))
     files = {"signals": out / "signals.csv", "comparison": out / "comparison.json"}

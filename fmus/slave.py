@@ -96,6 +96,36 @@ class Slave:
     def step(self, t: float, dt: float) -> None:
         self._call(f"doStep at t = {t:g} s", self.fmu.doStep, t, dt)
 
+    # FMU state: in memory (opaque handle) and serialized (bytes)
+    def get_state(self):
+        return self._call("getFMUstate", self.fmu.getFMUstate)
+
+    def set_state(self, state) -> None:
+        """fmi2SetFMUstate; pythonfmu cannot return an error from it, so a
+        failure is read from the error the FMU logs."""
+        seen = len(self.messages)
+        self._call("setFMUstate", self.fmu.setFMUstate, state)
+        errors = [m for level, m in self.messages[seen:] if level == "ERROR"]
+        if errors:
+            raise FmuStepRefused(f"{self.name}: setFMUstate failed; FMU says: {errors[-1]}")
+
+    def free_state(self, state) -> None:
+        self._call("freeFMUstate", self.fmu.freeFMUstate, state)
+
+    def save_state(self) -> bytes:
+        state = self.get_state()
+        try:
+            return self._call("serializeFMUstate", self.fmu.serializeFMUstate, state)
+        finally:
+            self.free_state(state)
+
+    def load_state(self, data: bytes) -> None:
+        state = self._call("deSerializeFMUstate", self.fmu.deSerializeFMUstate, data)
+        try:
+            self.set_state(state)
+        finally:
+            self.free_state(state)
+
     def close(self) -> None:
         try:
             self.fmu.terminate()

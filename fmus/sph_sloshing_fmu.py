@@ -24,9 +24,17 @@ class SPHSloshing(Fmi2Slave):
     author = "slosh"
     description = "2D delta-SPH sloshing solver (Antuono et al., eq. II.1)"
 
+    STATE_ATTRS = ("_refusal", "_initialized", "_next_snapshot", "_snapshots")
+    PARAMETER_NAMES = tuple(spec[0] for spec in SPH_PARAMETERS)
+    _get_fmu_state = adapter.get_fmu_state
+    _set_fmu_state = adapter.set_fmu_state
+    _fmu_state_to_bytes = staticmethod(adapter.state_to_bytes)
+    _fmu_state_from_bytes = staticmethod(adapter.state_from_bytes)
+
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self._refusal = None
+        self._initialized = False
         self._solver = None
         self._next_snapshot = 0.0
         self._snapshots = 0
@@ -60,6 +68,7 @@ class SPHSloshing(Fmi2Slave):
             self._dir = Path(p["snapshot_dir"] or ".")
             self._solver = SPHSolver(cfg, [x * tank.length for x in PROBE_OUTPUTS.values()])
             self._publish()
+            self._initialized = True
         except SceneError as exc:
             adapter.refuse(self, f"parameter {parameter_name(SPH_PARAMETERS, exc.field)}: {exc}")
         except Exception as exc:
@@ -83,7 +92,7 @@ class SPHSloshing(Fmi2Slave):
     def _step(self, t, dt):
         from sph_core import SPHFailure
 
-        if not adapter.inputs_finite(self, t):
+        if not adapter.inputs_usable(self, t):
             return False
         try:
             self._solver.advance(t, dt, [getattr(self, n) for n in KINEMATICS])

@@ -11,9 +11,17 @@ class TankMotion(Fmi2Slave):
     author = "slosh"
     description = "Tank kinematics (sway, heave, roll) with exact velocities and accelerations"
 
+    STATE_ATTRS = ("_refusal", "_initialized", "_start")
+    PARAMETER_NAMES = tuple(spec[0] for spec in MOTION_PARAMETERS)
+    _get_fmu_state = adapter.get_fmu_state
+    _set_fmu_state = adapter.set_fmu_state
+    _fmu_state_to_bytes = staticmethod(adapter.state_to_bytes)
+    _fmu_state_from_bytes = staticmethod(adapter.state_from_bytes)
+
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self._refusal = None
+        self._initialized = False
         self._motion = None
         self._start = 0.0
         adapter.register_parameters(self, MOTION_PARAMETERS)
@@ -32,6 +40,7 @@ class TankMotion(Fmi2Slave):
                                     default_axis=(self.roll_axis_x, self.roll_axis_y))
             self._motion = Motion(motion_config(spec))
             self._publish(self._start)
+            self._initialized = True
         except SceneError as exc:
             adapter.refuse(self, f"parameter {parameter_name(MOTION_PARAMETERS, exc.field)}: {exc}")
         except Exception as exc:

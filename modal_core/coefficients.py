@@ -32,6 +32,29 @@ def omega_potential(m, length, depth, g=9.81):
     return np.sqrt(g * mk * np.tanh(mk * depth))
 
 
+# Range of the modal system (each warning names what it compares):
+DISPERSION_LIMIT = 0.01    # |omega_2 Boussinesq / potential - 1|: mode 2 is the first harmonic a resonant mode 1 feeds
+BOUNDARY_LAYER_LIMIT = 0.1  # Stokes layer sqrt(2 nu/omega_1) over h: Keulegan's damping (II.2) assumes a thin layer
+
+
+def range_warnings(length, breadth, depth, viscosity, g=9.81) -> list:
+    """Why a tank and filling lie outside the range of the Boussinesq modal
+    system (empty list: inside). Weak dispersion: the Boussinesq frequency of
+    mode 2 within DISPERSION_LIMIT of potential flow; thin boundary layers:
+    sqrt(2 nu/omega_1) below BOUNDARY_LAYER_LIMIT h."""
+    out = []
+    err2 = float(omega_boussinesq(2, length, depth, g) / omega_potential(2, length, depth, g) - 1.0)
+    if abs(err2) > DISPERSION_LIMIT:
+        out.append(f"h/L = {depth / length:.3g} is too deep for the Boussinesq model: its mode-2 frequency is "
+                   f"{100 * err2:+.2g}% off potential flow (limit {100 * DISPERSION_LIMIT:g}%)")
+    if viscosity > 0.0:
+        delta = float(np.sqrt(2.0 * viscosity / omega_potential(1, length, depth, g)))
+        if delta > BOUNDARY_LAYER_LIMIT * depth:
+            out.append(f"h = {depth:.3g} m is too shallow for Keulegan's damping: the boundary layer "
+                       f"sqrt(2 nu/omega_1) = {delta:.3g} m is {delta / depth:.2g} h (limit {BOUNDARY_LAYER_LIMIT:g} h)")
+    return out
+
+
 class ModalCoefficients:
     """Flat arrays read by the numba right-hand side (index n-1 holds mode n)."""
 

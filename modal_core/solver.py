@@ -51,6 +51,16 @@ class ModalSolver:
         self.t = t + dt
         self.F = (F1, F2)
 
+    def state(self) -> dict:
+        """Everything advance() depends on or changes, as copies (for FMU state)."""
+        return {"y": self.y.copy(), "t": self.t, "F": np.array(self.F)}
+
+    def restore(self, state: dict) -> None:
+        """Return to a state() taken earlier: later steps repeat bit for bit."""
+        self.y[:] = state["y"]
+        self.t = float(state["t"])
+        self.F = (float(state["F"][0]), float(state["F"][1]))
+
     def elevation(self, x) -> np.ndarray:
         """eta [m] at x [m]."""
         return elevation(self.H, self.coefs.k, np.atleast_1d(np.asarray(x, dtype=float)))

@@ -9,14 +9,22 @@ from pathlib import Path
 
 
 def _scene(args):
+    """The scene of the command line (name or file, --set and option overrides);
+    prints the modal system's range warnings when the scene uses it."""
     from slosh.scene import load_scene
 
     overrides = list(getattr(args, "set", None) or [])
     if getattr(args, "solvers", None):
         overrides.append("run.solvers=" + json.dumps(args.solvers.split(",")))
+    if getattr(args, "coupling", None):
+        overrides.append("run.coupling=" + json.dumps(args.coupling))
     if getattr(args, "t_end", None) is not None:
         overrides.append(f"run.t_end={args.t_end!r}")
-    return load_scene(args.scene, overrides)
+    scene = load_scene(args.scene, overrides)
+    if "modal" in scene.run.solvers or getattr(args, "solver", None) == "modal":
+        for w in scene.modal_warnings():
+            print(f"slosh: warning: {w}", file=sys.stderr)
+    return scene
 
 
 def cmd_scenes(args):
@@ -41,21 +49,50 @@ def cmd_build(args):
         print(f"{name}: {path}")
 
 
+class StopRequest:
+    """SIGINT/SIGTERM handler for long runs: records the signal so that the master
+    stops after the current communication step and checkpoints (no exception
+    is raised inside an FMU callback)."""
+
+    def __init__(self):
+        self.signal = None
+
+    def __call__(self, signum, frame):
+        self.signal = signum
+
+    def __enter__(self):
+        import signal
+
+        self._old = {s: signal.signal(s, self) for s in (signal.SIGINT, signal.SIGTERM)}
+        return self
+
+    def __exit__(self, *exc):
+        import signal
+
+        for s, handler in self._old.items():
+            signal.signal(s, handler)
+
+    def requested(self) -> bool:
+        return self.signal is not None
+
+
 def cmd_run(args):
     from fmus.pipeline import run_scene
 
     scene = _scene(args)
     t0 = time.perf_counter()
-    res = run_scene(scene, args.out)
+    with StopRequest() as stop:
+        res = run_scene(scene, args.out, resume=getattr(args, "resume", False), should_stop=stop.requested)
     r = res["result"]
+    resumed = "" if r.resumed_at is None else f" (resumed at t = {r.resumed_at:.6g} s)"
     print(f"{scene.name}: {'completed' if r.completed else 'STOPPED'} at t = {r.time[-1]:.6g} s "
-          f"in {time.perf_counter() - t0:.1f} s wall")
+          f"in {time.perf_counter() - t0:.1f} s wall{resumed}")
     if not r.completed:
         print(f"  reason: {r.message}")
     for key, path in res["files"].items():
         for p in (path if isinstance(path, list) else [path]):
             print(f"  {key}: {p}")
-    return 0 if r.completed else 1
+    return 0 if r.completed else 130 if stop.requested() else 1
 
 
 def cmd_rao(args):
@@ -73,6 +110,35 @@ def cmd_rao(args):
     bad = [r for r in rows if not r["valid"]]
     if bad:
         print(f"  {len(bad)} point(s) left the range of the modal model (valid = 0 in rao.csv)")
+
+
+def cmd_osp(args):
+    """FMUs and OspSystemStructure.xml of a scene for an OSP host; --run runs it in libcosim."""
+    import csv
+
+    from fmus.build import build_fmus
+    from fmus.master import SOLVER_FMUS
+    from fmus.osp import system_structure
+    from fmus.parameters import PROBE_OUTPUTS
+
+    scene = _scene(args)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    build_fmus(out / "fmus", ["TankMotion"] + [SOLVER_FMUS[s][0] for s in scene.run.solvers])
+    xml = out / "OspSystemStructure.xml"
+    xml.write_text(system_structure(scene))
+    print(f"wrote {xml} and {out / 'fmus'}")
+    if args.run:
+        from fmus.libcosim_host import run_osp
+
+        steps = int(round(scene.run.t_end / scene.run.comm_step))
+        t0 = time.perf_counter()
+        res = run_osp(xml, steps, {s: list(PROBE_OUTPUTS) for s in scene.run.solvers})
+        with open(out / "libcosim_signals.csv", "w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(list(res))
+            w.writerows(zip(*[[repr(float(x)) for x in v] for v in res.values()]))
+        print(f"libcosim: {steps} steps in {time.perf_counter() - t0:.1f} s; wrote {out / 'libcosim_signals.csv'}")
 
 
 DEMO_OVERRIDES = ["run.t_end=20.0", "sph.resolution=8"]
@@ -106,7 +172,18 @@ def build_parser():
     q.add_argument("--solvers", help="comma-separated, e.g. modal,sph")
     q.add_argument("--t-end", type=float)
     q.add_argument("--out", default="out/run")
+    q.add_argument("--coupling", choices=("gauss-seidel", "jacobi"),
+                   help="order of the motion -> solver exchange (default: the scene's run.coupling)")
+    q.add_argument("--resume", action="store_true",
+                   help="continue an interrupted run from the checkpoint in --out")
     q.set_defaults(fn=cmd_run)
+    q = sub.add_parser("osp", help="FMUs and OspSystemStructure.xml for libcosim / OSP hosts")
+    scene_args(q)
+    q.add_argument("--solvers", help="comma-separated, e.g. modal,sph")
+    q.add_argument("--t-end", type=float)
+    q.add_argument("--out", default="out/osp")
+    q.add_argument("--run", action="store_true", help="also run it in libcosim (needs libcosimpy)")
+    q.set_defaults(fn=cmd_osp)
     q = sub.add_parser("rao", help="frequency sweep (response amplitude operator)")
     scene_args(q)
     q.add_argument("--solver", default="modal")

@@ -16,6 +16,7 @@ import numpy as np
 
 G = 9.81  # m/s^2, DESIGN section 1
 SOLVERS = ("modal", "sph")
+COUPLINGS = ("gauss-seidel", "jacobi")
 BUILTIN = ("lr1", "lr2", "general2d", "insean", "still")
 _REQ = object()
 
@@ -144,6 +145,8 @@ class RunSpec:
     t_end: float
     comm_step: float = 0.01
     solvers: tuple = ("modal",)
+    coupling: str = "gauss-seidel"    # or "jacobi" (fmus/master.py)
+    checkpoint_interval: float = 10.0  # [s] of simulated time between checkpoints; 0: only when interrupted
 
 
 @dataclass(frozen=True)
@@ -209,6 +212,31 @@ class Scene:
             th, w = m.roll.amplitude, m.roll.omega
             bound += th * w**2 * r + (th * w) ** 2 * r
         return bound
+
+    def min_effective_gravity(self):
+        """(smallest -f_y [m/s^2] at the roll axis over [0, t_end], its time [s];
+        the first value <= 0 and its time if there is one):
+        the tank-normal effective gravity g cos(theta) + heave_acc cos(theta)
+        - sway_acc sin(theta) (DESIGN section 3), sampled at 40 points per
+        shortest forcing period (2001 at least, 200001 at most)."""
+        from motion import Motion
+
+        m = self.motion
+        omegas = [d.omega for d in (m.sway, m.heave, m.roll) if d is not None and d.amplitude > 0]
+        n = 2001 if not omegas else int(min(200001, max(2001, 40 * self.run.t_end * max(omegas) / (2 * math.pi))))
+        t = np.linspace(0.0, self.run.t_end, n)
+        k = Motion(self.motion_config()).sample(t)
+        c, s = np.cos(k[:, 6]), np.sin(k[:, 6])
+        geff = G * c + k[:, 5] * c - k[:, 2] * s
+        below = np.flatnonzero(geff <= 0.0)
+        i = int(below[0]) if below.size else int(np.argmin(geff))
+        return float(geff[i]), float(t[i])
+
+    def modal_warnings(self) -> list:
+        """Why this tank and filling lie outside the range of the modal system (modal_core)."""
+        from modal_core.coefficients import range_warnings
+
+        return range_warnings(self.tank.length, self.tank.breadth, self.fluid.depth, self.fluid.viscosity, G)
 
     def sph_config(self):
         from sph_core import SPHConfig
@@ -380,6 +408,10 @@ def scene_from_dict(raw: dict, base_dir=".") -> Scene:
     if (not isinstance(solvers, list) or not solvers
             or any(s not in SOLVERS for s in solvers) or len(set(solvers)) != len(solvers)):
         raise SceneError("run.solvers", f"must be a non-empty list of distinct names from {list(SOLVERS)}, got {solvers!r}")
+    coupling = rs.text("coupling", "gauss-seidel")
+    if coupling not in COUPLINGS:
+        raise SceneError("run.coupling", f"must be one of {list(COUPLINGS)}, got {coupling!r}")
+    checkpoint_interval = rs.num("checkpoint_interval", 10.0, lo=0.0, lo_open=False)
     rs.finish()
 
     modal = modal_from_dict(top.sub("modal") or _Section({}, "modal"))
@@ -395,12 +427,19 @@ def scene_from_dict(raw: dict, base_dir=".") -> Scene:
     out.finish()
     top.finish()
 
-    scene = Scene(name, tank, fluid, motion, RunSpec(t_end, comm, tuple(solvers)), modal, sph,
+    scene = Scene(name, tank, fluid, motion, RunSpec(t_end, comm, tuple(solvers), coupling, checkpoint_interval), modal, sph,
                   tuple(float(p) for p in probes), plots, str(base_dir))
     if motion.table is not None:
         tab = scene.motion_config().table
         if t_end > tab.time[-1]:
             raise SceneError("run.t_end", f"= {t_end:g} s lies beyond the end of the motion table ({tab.time[-1]:g} s)")
+    geff, when = scene.min_effective_gravity()
+    if geff <= 0.0:
+        where = "motion.table" if motion.table is not None else "motion.heave.amplitude"
+        raise SceneError(where, f"the effective gravity normal to the tank bottom reaches {geff:.3g} m/s^2 "
+                         f"at t = {when:.4g} s: the liquid would leave the bottom, which neither solver models; "
+                         f"allowed: g cos(theta) + heave_acc cos(theta) - sway_acc sin(theta) > 0 "
+                         f"(harmonic heave: amplitude omega^2 < g = {G} m/s^2)")
     return scene
 
 

@@ -111,6 +111,7 @@ class SPHSolver:
         self._set_wall_force()
         if cfg.settle > 0.0:
             self.settle(cfg.settle)
+        self._potential0 = self._potential()
 
     def settle(self, duration: float) -> None:
         """Relax the initial layer at rest (gravity only) for `duration` seconds,
@@ -180,6 +181,23 @@ class SPHSolver:
                                  f"{bad} non-finite value(s){where}")
         self.t = t + dt
 
+    def state(self) -> dict:
+        """The whole evolving state as copies: particle arrays S = [x, y, u, v,
+        rho], held kinematics, time and counters. Everything else is rebuilt
+        from these at each stage, so restore() makes later steps repeat bit for bit."""
+        return {"S": self.S.copy(), "kin": self.kin.copy(), "t": self.t, "steps": self.steps,
+                "settle_steps": self.settle_steps, "pairs": self.pairs}
+
+    def restore(self, state: dict) -> None:
+        if np.shape(state["S"]) != self.S.shape:
+            raise ValueError(f"state holds {np.shape(state['S'])[1]} particles, this solver {self.nf}")
+        self.S[:] = state["S"]
+        self.kin[:] = state["kin"]
+        self.t = float(state["t"])
+        self.steps, self.settle_steps, self.pairs = (int(state[k]) for k in ("steps", "settle_steps", "pairs"))
+        self._set_wall_force()
+        self._observed = -1
+
     # --- observables -----------------------------------------------------
     def _observe(self):
         """Stages (1)-(4) on the current state, once per state: probes, pressures,
@@ -224,11 +242,16 @@ class SPHSolver:
                             self.L11, self.L12, self.L21, self.L22, self.cfg.eps, flag)
         return flag
 
+    def _potential(self) -> float:
+        """Potential energy D sum m g y [J] of the liquid in the tank frame (gravity g only)."""
+        return float(self.cfg.breadth * self.cfg.g * np.sum(self.mass * self.S[1]))
+
     def diagnostics(self) -> dict:
         s, c = self.S, self.cfg
         return {"particles": self.nf, "ghosts": self.ng, "dt": self.dt, "steps": self.steps,
                 "rho_min": float(s[4].min()), "rho_max": float(s[4].max()),
                 "kinetic_energy": float(0.5 * c.breadth * np.sum(self.mass * (s[2] ** 2 + s[3] ** 2))),
+                "potential_energy": self._potential() - self._potential0,
                 "mass": float(c.breadth * self.mass.sum())}
 
     def snapshot(self) -> dict:

@@ -8,3 +8,11 @@ LR2 = dict(length=1.175, breadth=0.12, depth=0.115, viscosity=0.94e-6)
 @pytest.fixture
 def rng():
     return np.random.default_rng(20261212)
+
+
+@pytest.fixture(scope="session")
+def fmus(tmp_path_factory):
+    """The three FMUs, built once per test session."""
+    from fmus.build import build_fmus
+
+    return build_fmus(tmp_path_factory.mktemp("fmus"))

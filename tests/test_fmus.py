@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 from fmpy.validation import validate_fmu
 
-from fmus.build import build_fmus
 from fmus.master import cosimulate
 from fmus.parameters import KINEMATICS, modal_values, motion_values
 from fmus.slave import FmuStepRefused, Slave
@@ -14,16 +13,16 @@ from slosh.scene import load_scene
 pytestmark = pytest.mark.integration
 
 
-@pytest.fixture(scope="session")
-def fmus(tmp_path_factory):
-    return build_fmus(tmp_path_factory.mktemp("fmus"))
-
-
 def test_both_fmus_validate(fmus):
     for name, path in fmus.items():
         problems = validate_fmu(str(path))
         print("MEASURED fmpy validate", name, problems)
         assert problems == [], (name, problems)
+
+
+def held_time(scene, k):
+    """Time of the motion the solvers hold over step k (fmus/master.py coupling)."""
+    return (k + 1 if scene.run.coupling == "gauss-seidel" else k) * scene.run.comm_step
 
 
 def direct_modal(scene):
@@ -36,21 +35,24 @@ def direct_modal(scene):
     x = [p * scene.tank.length for p in (0.95, 0.99, 1.0)]
     out = [s.elevation(x)]
     for k in range(n):
-        s.advance(k * dt, dt, m(k * dt))
+        s.advance(k * dt, dt, m(held_time(scene, k)))
         out.append(s.elevation(x))
     return np.array(out)
 
 
-def test_fmus_equal_the_direct_solver_when_steps_coincide(fmus):
+@pytest.mark.parametrize("coupling", ["gauss-seidel", "jacobi"])
+def test_fmus_equal_the_direct_solver_when_steps_coincide(fmus, coupling):
     """With the communication step equal to the solver step, the FMU route and the
-    direct route do the same arithmetic: agreement to 1e-9 m (issue tolerance)."""
-    scene = load_scene("general2d", ["run.t_end=6.0", "run.comm_step=0.01", "modal.dt=0.01", "modal.modes=16"])
+    direct route do the same arithmetic: agreement to 1e-9 m (issue tolerance).
+    Gauss-Seidel holds the motion at t_k+1 over [t_k, t_k+1], Jacobi at t_k."""
+    scene = load_scene("general2d", ["run.t_end=6.0", "run.comm_step=0.01", "modal.dt=0.01", "modal.modes=16",
+                                     f"run.coupling='{coupling}'"])
     r = cosimulate(scene, fmus)
     assert r.completed, r.message
     fmu = np.column_stack([r.signal(f"modal.{p}") for p in ("eta_095", "eta_099", "eta_100")])
     ref = direct_modal(scene)
     err = np.abs(fmu - ref).max()
-    print(f"MEASURED fmu vs direct max|d eta| = {err:.3g} m over {len(ref)} samples")
+    print(f"MEASURED fmu vs direct ({coupling}) max|d eta| = {err:.3g} m over {len(ref)} samples")
     assert fmu.shape == ref.shape
     assert err < 1e-9
 
@@ -132,11 +134,10 @@ def test_sph_fmu_equals_sph_core_driven_directly(fmus, tmp_path):
     """SPHSloshing through the master against sph_core advanced by the same held
     kinematics: the same arithmetic, so agreement to 1e-12 m; the SPH step
     divides the communication step (ceil(comm/dt) equal sub-steps)."""
-    from fmus.build import build_fmus
     from sph_core import SPHSolver
     from motion import Motion
 
-    paths = {**fmus, **build_fmus(tmp_path, ["SPHSloshing"])}
+    paths = fmus
     scene = load_scene("lr1", ["run.t_end=0.3", "run.comm_step=0.01", "run.solvers=['sph']",
                                "sph.resolution=5", "sph.snapshot_interval=0.1"])
     r = cosimulate(scene, paths, snapshot_dir=tmp_path / "snaps")
@@ -145,7 +146,7 @@ def test_sph_fmu_equals_sph_core_driven_directly(fmus, tmp_path):
     s = SPHSolver(scene.sph_config(), [p * scene.tank.length for p in (0.95, 0.99, 1.0)])
     ref = [s.elevations()]
     for k in range(30):
-        s.advance(k * 0.01, 0.01, m(k * 0.01))
+        s.advance(k * 0.01, 0.01, m(held_time(scene, k)))
         ref.append(s.elevations())
     fmu = np.column_stack([r.signal(f"sph.{p}") for p in ("eta_095", "eta_099", "eta_100")])
     err = np.abs(fmu - np.array(ref)).max()
