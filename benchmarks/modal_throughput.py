@@ -3,6 +3,7 @@
 Writes benchmarks/results/modal_throughput.json. Not a test: figures only."""
 
 import json
+import tempfile
 import time
 from pathlib import Path
 
@@ -29,13 +30,18 @@ def main():
     for n in (4, 8, 16, 32, 64, 128):
         out["rk4_step_seconds"][n] = step_cost(n)
         print(f"N = {n:4d}: {out['rk4_step_seconds'][n] * 1e6:8.1f} us per RK4 step (Python call included)")
-    scene = load_scene("lr1")
-    sweep(scene, parse_range("0.8:0.8:0.1"), "up", "/tmp/slosh_bench_rao", 2, 1)  # warm up
-    t0 = time.perf_counter()
-    sweep(scene, parse_range("0.8:1.3:0.02"), "both", "/tmp/slosh_bench_rao", 100, 10)
-    out["rao_lr1_26_frequencies_both_branches_100_periods_seconds"] = time.perf_counter() - t0
-    print(f"rao lr1, 26 frequencies x 2 branches x 100 periods: "
-          f"{out['rao_lr1_26_frequencies_both_branches_100_periods_seconds']:.2f} s")
+    scene = load_scene("lr1", ["output.plots=false"])
+    with tempfile.TemporaryDirectory() as tmp:  # fresh folders: a sweep skips the points it finds done
+        sweep(scene, parse_range("0.8:0.8:0.1"), "up", Path(tmp) / "warm", 2, 1, scheduler="serial")
+        for scheduler in ("serial", "local"):
+            t0 = time.perf_counter()
+            rows = sweep(scene, parse_range("0.8:1.3:0.02"), "both", Path(tmp) / scheduler, 100, 5,
+                         scheduler=scheduler)
+            key = f"rao_lr1_26_frequencies_both_branches_{scheduler}_seconds"
+            out[key] = time.perf_counter() - t0
+            out[f"rao_lr1_{scheduler}_periods_run"] = sum(r["periods"] for r in rows)
+            print(f"rao lr1, 26 frequencies x 2 branches (<= 100 periods, steady over 5), {scheduler}: "
+                  f"{out[key]:.2f} s, {out[f'rao_lr1_{scheduler}_periods_run']} periods")
     path = Path(__file__).parent / "results" / "modal_throughput.json"
     path.parent.mkdir(exist_ok=True)
     path.write_text(json.dumps(out, indent=2))

@@ -112,9 +112,20 @@ def inputs_usable(slave, t) -> bool:
 
 # --- FMU state (fmi2GetFMUstate / fmi2SetFMUstate / serialization) -------------
 # pythonfmu keeps the Python object returned by _get_fmu_state as the FMU state
-# and serializes it with the class's static _fmu_state_to_bytes. Each FMU class
-# binds the functions below; its STATE_ATTRS names the private attributes that
-# evolve during a run, and its solver (if any) provides state()/restore().
+# and serializes it with the class's static _fmu_state_to_bytes. with_fmu_state
+# binds the functions below to an FMU class; STATE_ATTRS names the private
+# attributes that evolve during a run; the solver (if any) has state()/restore().
+
+def with_fmu_state(cls, state_attrs, parameter_specs):
+    """Give an FMU class the FMU-state callbacks of this module."""
+    cls.STATE_ATTRS = tuple(state_attrs)
+    cls.PARAMETER_NAMES = tuple(spec[0] for spec in parameter_specs)
+    cls._get_fmu_state = get_fmu_state
+    cls._set_fmu_state = set_fmu_state
+    cls._fmu_state_to_bytes = staticmethod(state_to_bytes)
+    cls._fmu_state_from_bytes = staticmethod(state_from_bytes)
+    return cls
+
 
 def get_fmu_state(slave) -> dict:
     """Variables, evolving private attributes and the solver state, as copies."""

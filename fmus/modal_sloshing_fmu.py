@@ -19,13 +19,6 @@ class ModalSloshing(Fmi2Slave):
     author = "slosh"
     description = "Boussinesq modal sloshing model (Antuono et al., eqs. III.3-III.9)"
 
-    STATE_ATTRS = ("_refusal", "_initialized", "_warned")
-    PARAMETER_NAMES = tuple(spec[0] for spec in MODAL_PARAMETERS)
-    _get_fmu_state = adapter.get_fmu_state
-    _set_fmu_state = adapter.set_fmu_state
-    _fmu_state_to_bytes = staticmethod(adapter.state_to_bytes)
-    _fmu_state_from_bytes = staticmethod(adapter.state_from_bytes)
-
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self._refusal = None
@@ -88,3 +81,6 @@ class ModalSloshing(Fmi2Slave):
 
     def do_step(self, current_time, step_size):
         return adapter.guarded(self, "ModalSloshing.do_step", self._step, current_time, step_size)
+
+
+adapter.with_fmu_state(ModalSloshing, ("_refusal", "_initialized", "_warned"), MODAL_PARAMETERS)

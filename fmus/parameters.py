@@ -55,7 +55,8 @@ SPH_PARAMETERS = TANK_PARAMETERS + (
     ("settle", "sph.settle", 0.5, "damped settling of a layer at rest before t = 0 [s]"),
     ("snapshot_dir", "sph.snapshot_dir", "", "folder of the VTK snapshots"),
 )
-DIAGNOSTIC_OUTPUTS = ("particles", "time_step", "rho_min", "rho_max", "kinetic_energy", "steps")
+DIAGNOSTIC_OUTPUTS = ("particles", "time_step", "rho_min", "rho_max", "kinetic_energy", "mach", "steps")
+MACH_LIMIT = 0.1  # c0 an order of magnitude above the largest flow speed (paper section II, after eq. II.1)
 
 
 def parameter_name(params, field: str) -> str:

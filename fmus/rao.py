@@ -1,17 +1,38 @@
-"""Response amplitude operators by frequency sweeps of the modal solver
-(modal_core.sweep); never starts the SPH. Writes rao.csv and rao.png."""
+"""Response amplitude operators: frequency sweeps of the sway with the modal
+system or the delta-SPH solver, on Dask or in this process.
+
+Branches: 'up' / 'down' run one chain in which every frequency starts from
+the final state of the previous one (continuation: both branches of the
+bifurcation appear); 'both' runs the two chains in parallel; 'none' starts
+every point from rest, all points in parallel.
+
+Steady state: a point runs whole forcing periods until, over `window`
+consecutive periods, the maximum and the minimum of eta at x/L = 1 change
+from one period to the next by less than `tol` times that period's wave
+height, or until `max_periods`; `steady` in rao.csv says which. Extremes are
+taken over the last `window` periods. A point whose state leaves the
+solver's range (modal validity flag, SPH failure) ends at that period with
+valid = 0; the chain goes on from that state unless it is not finite.
+
+Nothing lost: each finished point is appended to rao.csv at once (its final
+state to states/ first, for the next point of its chain); a rerun with the
+same folder skips the finished points and continues each chain from its
+last state. At the end rao.csv is rewritten in a fixed order, so an
+interrupted and resumed sweep ends with the same file as an uninterrupted one."""
 
 import csv
-from concurrent.futures import ThreadPoolExecutor
+import os
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
 from fmus.progress import Progress
-from modal_core.sweep import run_branch
 
-COLUMNS = ("omega_ratio", "direction", "eta_095_max", "eta_099_max", "eta_100_max", "eta_100_min", "valid")
+COLUMNS = ("omega_ratio", "direction", "eta_095_max", "eta_099_max", "eta_100_max", "eta_100_min", "valid",
+           "periods", "steady")
 PROBES = (0.95, 0.99, 1.0)
+SOLVERS = ("modal", "sph")
 
 
 def parse_range(text: str):
@@ -28,41 +49,249 @@ def parse_range(text: str):
     return start + step * np.arange(n)
 
 
-def sweep(scene, ratios, direction="up", out_dir=".", n_periods=100, window=10) -> list:
+@dataclass(frozen=True)
+class PointSpec:
+    """One frequency of a sweep, everything a worker needs (picklable)."""
+    scene: object
+    solver: str
+    ratio: float
+    direction: str
+    max_periods: int
+    window: int
+    tol: float
+    sph_config: object = None  # one SPH configuration (c0) for the whole sweep
+    threads: int = 0           # numba threads in the worker; 0: leave as is
+
+    @property
+    def key(self):
+        return (self.direction, f"{self.ratio:.6g}")
+
+
+def steady(history, window: int, tol: float) -> bool:
+    """The last `window` periods each changed max and min of eta(L) by less
+    than tol x that period's wave height (history: list of (max, min))."""
+    if len(history) < window + 1:
+        return False
+    for (m0, n0), (m1, n1) in zip(history[-window - 1:-1], history[-window:]):
+        height = m1 - n1
+        if not (height > 0 and abs(m1 - m0) <= tol * height and abs(n1 - n0) <= tol * height):
+            return False
+    return True
+
+
+def compute_point(spec: PointSpec, previous=None):
+    """Run one frequency; previous: (row, state) of the chain's previous point,
+    or None to start from rest. Returns (row, final state or None if the run
+    left its range fatally, so that the next point starts from rest)."""
+    scene = spec.scene
+    omega = spec.ratio * scene.omega_r
+    x = [p * scene.tank.length for p in PROBES]
+    state0 = None if previous is None or spec.direction == "none" else previous[1]
+    if spec.threads:
+        import numba
+
+        numba.set_num_threads(spec.threads)
+    if spec.solver == "modal":
+        from modal_core.observe import NOT_FINITE
+        from modal_core.sweep import ModalPeriods
+
+        stepper, fatal = ModalPeriods(scene.modal_config(), scene.motion_config(), omega, x, state0), NOT_FINITE
+    else:
+        from sph_core.sweep import SPHPeriods
+
+        stepper, fatal = SPHPeriods(spec.sph_config, scene.motion_config(), omega, x, state0), 1
+    extremes, history, worst, is_steady = [], [], 0, False
+    for _ in range(spec.max_periods):
+        ext, code = stepper.period()
+        worst = max(worst, code)
+        if code == fatal:
+            break
+        extremes.append(ext)
+        history.append((ext[2, 0], ext[2, 1]))
+        if code != 0:  # left the solver's range: the point ends there (valid = 0)
+            break
+        if steady(history, spec.window, spec.tol):
+            is_steady = True
+            break
+    last = np.array(extremes[-spec.window:]) if extremes else np.full((1, len(PROBES), 2), np.nan)
+    row = {"omega_ratio": float(spec.ratio), "direction": spec.direction,
+           "eta_095_max": float(last[:, 0, 0].max()), "eta_099_max": float(last[:, 1, 0].max()),
+           "eta_100_max": float(last[:, 2, 0].max()), "eta_100_min": float(last[:, 2, 1].min()),
+           "valid": int(worst == 0), "periods": len(history), "steady": int(is_steady)}
+    return row, (None if worst == fatal else stepper.state())
+
+
+def _format(row) -> dict:
+    return {k: (f"{v:.6g}" if k == "omega_ratio" else repr(float(v)) if k.startswith("eta") else v)
+            for k, v in row.items()}
+
+
+def _parse(raw) -> dict:
+    row = {k: raw[k] for k in COLUMNS}
+    for k in COLUMNS:
+        if k.startswith("eta") or k == "omega_ratio":
+            row[k] = float(row[k])
+        elif k != "direction":
+            row[k] = int(row[k])
+    return row
+
+
+class SweepFolder:
+    """rao.csv and states/ of one sweep: finished points survive a kill."""
+
+    def __init__(self, out_dir):
+        self.dir = Path(out_dir)
+        self.csv, self.states = self.dir / "rao.csv", self.dir / "states"
+        self.states.mkdir(parents=True, exist_ok=True)
+
+    def finished(self) -> dict:
+        """key -> row of the points already in rao.csv (a torn last line is dropped)."""
+        if not self.csv.exists():
+            return {}
+        rows = {}
+        with open(self.csv, newline="") as f:
+            for raw in csv.DictReader(f):
+                try:
+                    row = _parse(raw)
+                except (KeyError, TypeError, ValueError):
+                    continue
+                rows[(row["direction"], f"{row['omega_ratio']:.6g}")] = row
+        return rows
+
+    def _state_path(self, key) -> Path:
+        return self.states / f"{key[0]}_{key[1]}.npz"
+
+    def load_state(self, key):
+        p = self._state_path(key)
+        if not p.exists():
+            return None
+        with np.load(p, allow_pickle=False) as z:
+            return {k: (z[k] if z[k].ndim else z[k].item()) for k in z.files}
+
+    def record(self, key, row, state) -> None:
+        """State first (atomic), then the row, flushed: a row implies its state."""
+        if state is not None:
+            tmp = self._state_path(key).with_suffix(".tmp.npz")
+            np.savez(tmp, **state)
+            os.replace(tmp, self._state_path(key))
+        new = not self.csv.exists() or self.csv.stat().st_size == 0
+        with open(self.csv, "a", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=COLUMNS)
+            if new:
+                w.writeheader()
+            w.writerow(_format(row))
+            f.flush()
+            os.fsync(f.fileno())
+
+    def rewrite(self, rows) -> None:
+        tmp = self.csv.with_suffix(".tmp")
+        with open(tmp, "w", newline="") as f:
+            w = csv.DictWriter(f, fieldnames=COLUMNS)
+            w.writeheader()
+            for r in rows:
+                w.writerow(_format(r))
+        os.replace(tmp, self.csv)
+
+
+def _sph_config(scene, ratios):
+    """SPH configuration at the highest frequency: its c0 bounds every point's gravity."""
+    fast = replace(scene, motion=replace(scene.motion, sway=replace(
+        scene.motion.sway, omega=float(max(ratios)) * scene.omega_r, omega_ratio=None)))
+    return fast.sph_config()
+
+
+def chains(scene, ratios, direction, solver, max_periods, window, tol, threads=0):
+    """The sweep as chains of PointSpecs: each chain runs in order."""
+    sph_cfg = _sph_config(scene, ratios) if solver == "sph" else None
+
+    def spec(r, d):
+        return PointSpec(scene, solver, float(r), d, max_periods, window, tol, sph_cfg, threads)
+
+    if direction == "none":
+        return [[spec(r, "none")] for r in ratios]
+    dirs = ["up", "down"] if direction == "both" else [direction]
+    return [[spec(r, d) for r in (ratios[::-1] if d == "down" else ratios)] for d in dirs]
+
+
+def sweep(scene, ratios, direction="up", out_dir=".", n_periods=100, window=5, solver="modal", tol=5e-3,
+          scheduler="local", workers=None) -> list:
+    """Run (or finish) the sweep into out_dir; scheduler: 'serial' (this
+    process), 'local' (a Dask LocalCluster) or the address of a Dask scheduler."""
+    if solver not in SOLVERS:
+        raise ValueError(f"--solver must be one of {list(SOLVERS)}, got {solver!r}")
     if scene.motion.sway is None or scene.motion.table is not None:
         raise ValueError("slosh rao sweeps the sway frequency: the scene needs [motion.sway]")
-    if not (1 <= window <= n_periods):
-        raise ValueError(f"--window must be in [1, --periods = {n_periods}], got {window}")
-    branches = {"up": ["up"], "down": ["down"], "both": ["up", "down"], "none": ["none"]}[direction]
-    cfg, mot = scene.modal_config(), scene.motion_config()
-    x = [p * scene.tank.length for p in PROBES]
-    progress = Progress(len(ratios) * len(branches), label="points", unit="")
-    done = []
+    if not (1 <= window < n_periods):
+        raise ValueError(f"--window must be in [1, --periods = {n_periods}), got {window}")
+    if not (0 < tol < 1):
+        raise ValueError(f"--tol must be in (0, 1), got {tol}")
+    folder = SweepFolder(out_dir)
+    done = folder.finished()
+    cores = os.cpu_count() or 1
+    plan = chains(scene, ratios, direction, solver, n_periods, window, tol)
+    n_workers = max(1, min(workers or cores, len(plan), cores))
+    if scheduler != "serial":
+        plan = chains(scene, ratios, direction, solver, n_periods, window, tol, max(1, cores // n_workers))
+    todo = []  # (chain remainder, previous (row, state) or None)
+    for chain in plan:
+        i = 0
+        while i < len(chain) and chain[i].key in done:
+            i += 1
+        previous = None
+        if 0 < i < len(chain) and chain[0].direction != "none":
+            state = folder.load_state(chain[i - 1].key)
+            previous = None if state is None else (done[chain[i - 1].key], state)
+        if i < len(chain):
+            todo.append((chain[i:], previous))
+    total = sum(len(c) for c in plan)
+    progress = Progress(total, label="points", unit="")
+    progress.update(len(done))
 
-    def on_point(p):
-        done.append(p)
+    def finish(spec, result):
+        folder.record(spec.key, result[0], result[1] if spec.direction != "none" else None)
+        done[spec.key] = result[0]
         progress.update(len(done))
 
-    def branch(d):
-        order = ratios[::-1] if d == "down" else ratios
-        return run_branch(cfg, mot, scene.omega_r, order, d, x, n_periods, window, on_point)
-
-    with ThreadPoolExecutor(max_workers=len(branches)) as pool:
-        results = list(pool.map(branch, branches))
-    progress.close()
-    rows = [{"omega_ratio": p.omega_ratio, "direction": p.direction,
-             "eta_095_max": p.extremes[0, 0], "eta_099_max": p.extremes[1, 0],
-             "eta_100_max": p.extremes[2, 0], "eta_100_min": p.extremes[2, 1], "valid": int(p.validity == 0)}
-            for pts in results for p in pts]
-    out = Path(out_dir)
-    out.mkdir(parents=True, exist_ok=True)
-    with open(out / "rao.csv", "w", newline="") as f:
-        w = csv.DictWriter(f, fieldnames=COLUMNS)
-        w.writeheader()
-        for r in rows:
-            w.writerow({k: (f"{v:.6g}" if k == "omega_ratio" else repr(float(v)) if k.startswith("eta") else v)
-                        for k, v in r.items()})
+    try:
+        if scheduler == "serial":
+            for chain, previous in todo:
+                for spec in chain:
+                    previous = compute_point(spec, previous)
+                    finish(spec, previous)
+        else:
+            _run_dask(todo, finish, scheduler, n_workers)
+    finally:
+        progress.close()
+    rows = [done[s.key] for chain in plan for s in chain]
+    folder.rewrite(rows)
     if scene.plots:
         from fmus.plots import plot_rao
-        plot_rao(scene, rows, out / "rao.png")
+        plot_rao(scene, rows, Path(out_dir) / "rao.png", solver)
     return rows
+
+
+def _run_dask(todo, finish, scheduler, n_workers):
+    """Each chain as Dask futures, each depending on the previous point's."""
+    from dask.distributed import Client, LocalCluster, as_completed
+
+    cluster = None
+    if scheduler == "local":
+        cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
+                               dashboard_address=None)
+        client = Client(cluster)
+    else:
+        client = Client(scheduler)
+    try:
+        futures = {}
+        for chain, previous in todo:
+            prev = previous
+            for spec in chain:
+                fut = client.submit(compute_point, spec, prev, pure=False)
+                futures[fut] = spec
+                prev = fut if spec.direction != "none" else None
+        for fut in as_completed(list(futures)):
+            finish(futures[fut], fut.result())
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()

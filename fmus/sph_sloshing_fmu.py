@@ -6,9 +6,10 @@ write VTK particle snapshots at a chosen interval."""
 from pathlib import Path
 
 from pythonfmu import Fmi2Causality, Fmi2Slave
+from pythonfmu.enums import Fmi2Status
 
 from fmus import adapter
-from fmus.parameters import (DIAGNOSTIC_OUTPUTS, KINEMATICS, LOAD_OUTPUTS, PROBE_OUTPUTS,
+from fmus.parameters import (DIAGNOSTIC_OUTPUTS, KINEMATICS, LOAD_OUTPUTS, MACH_LIMIT, PROBE_OUTPUTS,
                              SPH_PARAMETERS, parameter_name)
 
 _DESCRIPTIONS = {
@@ -17,6 +18,7 @@ _DESCRIPTIONS = {
     "particles": "number of fluid particles", "time_step": "SPH time step [s]",
     "rho_min": "smallest particle density [kg/m^3]", "rho_max": "largest particle density [kg/m^3]",
     "kinetic_energy": "kinetic energy of the liquid in the tank frame [J]", "steps": "SPH steps taken",
+    "mach": "largest particle speed over the sound speed c0 (weakly compressible: keep below 0.1)",
 }
 
 
@@ -24,18 +26,12 @@ class SPHSloshing(Fmi2Slave):
     author = "slosh"
     description = "2D delta-SPH sloshing solver (Antuono et al., eq. II.1)"
 
-    STATE_ATTRS = ("_refusal", "_initialized", "_next_snapshot", "_snapshots")
-    PARAMETER_NAMES = tuple(spec[0] for spec in SPH_PARAMETERS)
-    _get_fmu_state = adapter.get_fmu_state
-    _set_fmu_state = adapter.set_fmu_state
-    _fmu_state_to_bytes = staticmethod(adapter.state_to_bytes)
-    _fmu_state_from_bytes = staticmethod(adapter.state_from_bytes)
-
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self._refusal = None
         self._initialized = False
         self._solver = None
+        self._warned = False
         self._next_snapshot = 0.0
         self._snapshots = 0
         adapter.register_parameters(self, SPH_PARAMETERS)
@@ -83,6 +79,12 @@ class SPHSloshing(Fmi2Slave):
         d = s.diagnostics()
         self.particles, self.time_step, self.steps = float(d["particles"]), d["dt"], float(d["steps"])
         self.rho_min, self.rho_max, self.kinetic_energy = d["rho_min"], d["rho_max"], d["kinetic_energy"]
+        self.mach = d["mach"]
+        if self.mach > MACH_LIMIT and not self._warned:
+            self._warned = True
+            self.log(f"at t = {s.t:.6g} s the Mach number reached {self.mach:.3g} > {MACH_LIMIT}: the flow is too "
+                     f"fast for c0 = {s.c0:.4g} m/s (pressure errors ~ Mach^2); raise sound_speed to about "
+                     f"{10 * self.mach * s.c0:.3g} m/s", Fmi2Status.warning)
         if self._interval > 0.0 and s.t >= self._next_snapshot - 1e-12:
             from fmus.vtk import write_particles
             write_particles(self._dir / f"sph_{self._snapshots:05d}.vtk", s.snapshot(), s.t)
@@ -105,3 +107,6 @@ class SPHSloshing(Fmi2Slave):
 
     def do_step(self, current_time, step_size):
         return adapter.guarded(self, "SPHSloshing.do_step", self._step, current_time, step_size)
+
+
+adapter.with_fmu_state(SPHSloshing, ("_refusal", "_initialized", "_warned", "_next_snapshot", "_snapshots"), SPH_PARAMETERS)

@@ -11,13 +11,6 @@ class TankMotion(Fmi2Slave):
     author = "slosh"
     description = "Tank kinematics (sway, heave, roll) with exact velocities and accelerations"
 
-    STATE_ATTRS = ("_refusal", "_initialized", "_start")
-    PARAMETER_NAMES = tuple(spec[0] for spec in MOTION_PARAMETERS)
-    _get_fmu_state = adapter.get_fmu_state
-    _set_fmu_state = adapter.set_fmu_state
-    _fmu_state_to_bytes = staticmethod(adapter.state_to_bytes)
-    _fmu_state_from_bytes = staticmethod(adapter.state_from_bytes)
-
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self._refusal = None
@@ -52,3 +45,6 @@ class TankMotion(Fmi2Slave):
 
     def do_step(self, current_time, step_size):
         return adapter.guarded(self, "TankMotion.do_step", self._publish, current_time + step_size)
+
+
+adapter.with_fmu_state(TankMotion, ("_refusal", "_initialized", "_start"), MOTION_PARAMETERS)

@@ -70,6 +70,12 @@ class ModalSolver:
         F2 = self.F[1] if kin is None else self.forcing(kin)[1]
         return liquid_loads(self.H, F2, self.coefs)
 
+    def energy(self) -> float:
+        """Linear (quadratic) energy of the liquid [J]: rho D int (g eta^2 + h u^2)/2 dx
+        = rho D (L/4) sum_n (g H_n^2 + h U_n^2), by orthogonality of the modes (III.6, III.8)."""
+        c = self.config
+        return float(c.density * c.breadth * c.length / 4.0 * (c.g * np.sum(self.H**2) + c.depth * np.sum(self.U**2)))
+
     def validity(self) -> Validity:
         cfg = self.config
         code, dmin, slope = validity_code(self.y, cfg.depth, self.coefs.k, cfg.length,

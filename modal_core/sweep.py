@@ -1,19 +1,16 @@
-"""Frequency sweeps (response amplitude operators) of the modal system.
+"""Frequency sweeps (response amplitude operators) of the modal system: one
+frequency at a time, a whole forcing period per call, with the exact forcing
+at the RK4 stages. The sweep itself (continuation, steady state, scheduling)
+is fmus/rao.py; with continuation every frequency starts from the final
+state of the previous one, so that both branches of the bifurcation appear."""
 
-Each frequency runs a whole number of forcing periods with the exact forcing
-at the RK4 stages; the extremes of eta at the probes are taken over the last
-`window` periods. With continuation ('up', 'down') every frequency starts from
-the final state of the previous one, so that both branches of the
-bifurcation can be followed; 'none' starts every point from rest."""
-
-from dataclasses import dataclass, replace
 
 import numba as nb
 import numpy as np
 
 from motion.kinematics import flat_params, kinematics
 from motion.body_force import translational_force
-from motion.config import MotionConfig
+from motion.config import MotionConfig, sway_at
 from modal_core.coefficients import ModalCoefficients
 from modal_core.config import ModalConfig
 from modal_core.observe import NOT_FINITE, VALID, validity_code
@@ -58,46 +55,32 @@ def integrate_forced(y, t0, dt, nsteps, record_from, steps_per_check, params, br
     return worst
 
 
-@dataclass(frozen=True)
-class SweepPoint:
-    omega_ratio: float
-    direction: str
-    extremes: np.ndarray  # (n_probes, 2): max, min [m]
-    validity: int
+class ModalPeriods:
+    """One frequency of a sweep: advances whole forcing periods of the sway at
+    omega (exact forcing at the RK4 stages, dt = period / ceil(period/dt_auto)),
+    from rest (with the scene's ramp) or from the state y0 of the previous
+    frequency (no ramp). period() returns (extremes (n_probes, 2): max, min of
+    eta [m] over that period, worst validity code)."""
 
+    def __init__(self, config: ModalConfig, motion: MotionConfig, omega: float, probes_x, y0=None):
+        self.config, self.coefs = config, ModalCoefficients(config)
+        mot = sway_at(motion, omega, warm=y0 is not None)
+        self.params, self.breaks, self.mcoefs = flat_params(mot)
+        self.T = 2.0 * np.pi / omega
+        self.n = int(np.ceil(self.T / self.coefs.step()))
+        self.xprobe = np.asarray(probes_x, dtype=float)
+        self.y = np.zeros(2 * config.modes) if y0 is None else np.array(y0["y"], dtype=float)
+        self.scratch = np.zeros((6, 2 * config.modes))
+        self.t = 0.0
 
-def run_branch(config: ModalConfig, motion: MotionConfig, omega_r: float, ratios, direction: str,
-               probes_x, n_periods=100, window=10, on_point=None):
-    """Sweep the sway frequency over `ratios` (x omega_r) along one branch."""
-    coefs = ModalCoefficients(config)
-    dt_max = coefs.step()
-    xprobe = np.asarray(probes_x, dtype=float)
-    y = np.zeros(2 * config.modes)
-    scratch = np.zeros((6, 2 * config.modes))
-    ext = np.zeros((xprobe.size, 2))
-    out = []
-    for i, ratio in enumerate(ratios):
-        omega = ratio * omega_r
-        cold = direction == "none" or i == 0
-        mot = replace(motion, sway=replace(motion.sway, omega=omega))
-        if not cold:
-            mot = replace(mot, ramp_duration=0.0)
-        else:
-            y[:] = 0.0
-        params, breaks, mcoefs = flat_params(mot)
-        period = 2.0 * np.pi / omega
-        steps_per_period = int(np.ceil(period / dt_max))
-        dt = period / steps_per_period
-        nsteps = steps_per_period * n_periods
-        code = integrate_forced(y, 0.0, dt, nsteps, nsteps - steps_per_period * window,
-                                steps_per_period, params, breaks, mcoefs, config.g, xprobe,
-                                config.depth, config.length, coefs.k, coefs.mk, coefs.M,
-                                coefs.inv_inertia, coefs.beta, config.steepness_limit,
-                                scratch, ext)
-        point = SweepPoint(float(ratio), direction, ext.copy(), int(code))
-        out.append(point)
-        if on_point is not None:
-            on_point(point)
-        if code == NOT_FINITE:
-            y[:] = 0.0
-    return out
+    def period(self):
+        c, k = self.config, self.coefs
+        ext = np.zeros((self.xprobe.size, 2))
+        code = integrate_forced(self.y, self.t, self.T / self.n, self.n, 0, self.n, self.params, self.breaks,
+                                self.mcoefs, c.g, self.xprobe, c.depth, c.length, k.k, k.mk, k.M,
+                                k.inv_inertia, k.beta, c.steepness_limit, self.scratch, ext)
+        self.t += self.T
+        return ext, int(code)
+
+    def state(self) -> dict:
+        return {"y": self.y.copy()}

@@ -48,3 +48,14 @@ class MotionConfig:
         if self.table is not None:
             return bool(np.any(self.table.roll != 0.0))
         return self.roll is not None and self.roll.amplitude != 0.0
+
+
+def sway_at(config: MotionConfig, omega: float, warm: bool) -> MotionConfig:
+    """The sway frequency of a sweep point: sway omega replaced; a warm point
+    (continuing from the previous point's state) starts without its ramp."""
+    from dataclasses import replace
+
+    if config.sway is None:
+        raise ValueError("a frequency sweep needs a sway motion")
+    out = replace(config, sway=replace(config.sway, omega=omega))
+    return replace(out, ramp_start=0.0, ramp_duration=0.0) if warm else out

@@ -98,18 +98,20 @@ def cmd_run(args):
 def cmd_rao(args):
     from fmus.rao import parse_range, sweep
 
-    if args.solver != "modal":
-        raise ValueError(f"--solver {args.solver}: only 'modal' sweeps are available in this version")
     scene = _scene(args)
     ratios = parse_range(args.omega_ratio)
     t0 = time.perf_counter()
-    rows = sweep(scene, ratios, args.direction, args.out, args.periods, args.window)
-    print(f"{len(rows)} points ({len(ratios)} frequencies, direction {args.direction}, "
-          f"{args.periods} periods each) in {time.perf_counter() - t0:.1f} s; "
+    rows = sweep(scene, ratios, args.direction, args.out, args.periods, args.window, args.solver, args.tol,
+                 args.scheduler, args.workers)
+    print(f"{len(rows)} points ({len(ratios)} frequencies, direction {args.direction}, {args.solver}, "
+          f"at most {args.periods} periods each) in {time.perf_counter() - t0:.1f} s; "
           f"wrote {Path(args.out) / 'rao.csv'}")
+    unsteady = [r for r in rows if not r["steady"]]
+    if unsteady:
+        print(f"  {len(unsteady)} point(s) reached --periods without a steady state (steady = 0 in rao.csv)")
     bad = [r for r in rows if not r["valid"]]
     if bad:
-        print(f"  {len(bad)} point(s) left the range of the modal model (valid = 0 in rao.csv)")
+        print(f"  {len(bad)} point(s) left the solver's range (valid = 0 in rao.csv)")
 
 
 def cmd_osp(args):
@@ -139,6 +141,35 @@ def cmd_osp(args):
             w.writerow(list(res))
             w.writerows(zip(*[[repr(float(x)) for x in v] for v in res.values()]))
         print(f"libcosim: {steps} steps in {time.perf_counter() - t0:.1f} s; wrote {out / 'libcosim_signals.csv'}")
+
+
+def cmd_reproduce(args):
+    """The paper's figures 3-13 and report.md (QUICK by default, FULL with --full)."""
+    from slosh.reproduce import FULL, QUICK, reproduce
+
+    t0 = time.perf_counter()
+    res = reproduce(FULL if args.full else QUICK, args.out, args.scheduler)
+    print(f"wrote {len(res['files'])} figures and {Path(args.out) / 'report.md'} in "
+          f"{time.perf_counter() - t0:.0f} s")
+
+
+def cmd_stability(args):
+    """Run the stability matrix (QUICK, or LONG with --long); write stability.md and .json."""
+    from slosh.stability import LONG, QUICK, as_json, markdown, run_case
+
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    cases = LONG if args.long else QUICK
+    outcomes = []
+    for i, case in enumerate(cases):
+        outcomes.append(run_case(case))
+        o = outcomes[-1]
+        print(f"[{i + 1}/{len(cases)}] {case.solver:5s} {case.name}: {o.verdict} "
+              f"({o.periods:.3g} periods, {o.wall:.1f} s)", flush=True)
+        (out / "stability.md").write_text(markdown(outcomes))  # as it goes
+        (out / "stability.json").write_text(json.dumps(as_json(outcomes), indent=2))
+    print(markdown(outcomes))
+    return 0 if all(o.verdict != "FAIL" for o in outcomes) else 1
 
 
 DEMO_OVERRIDES = ["run.t_end=20.0", "sph.resolution=8"]
@@ -186,13 +217,30 @@ def build_parser():
     q.set_defaults(fn=cmd_osp)
     q = sub.add_parser("rao", help="frequency sweep (response amplitude operator)")
     scene_args(q)
-    q.add_argument("--solver", default="modal")
+    q.add_argument("--solver", default="modal", help="modal or sph")
     q.add_argument("--omega-ratio", required=True, metavar="START:STOP:STEP")
     q.add_argument("--direction", default="up", choices=("up", "down", "both", "none"))
-    q.add_argument("--periods", type=int, default=100, help="forcing periods per frequency")
-    q.add_argument("--window", type=int, default=10, help="last periods over which extremes are taken")
+    q.add_argument("--periods", type=int, default=100, help="most forcing periods per frequency")
+    q.add_argument("--window", type=int, default=5,
+                   help="periods that must be steady, and over which the extremes are taken")
+    q.add_argument("--tol", type=float, default=5e-3,
+                   help="steady: period-to-period change of max and min of eta(L) below tol x wave height")
+    q.add_argument("--scheduler", default="local",
+                   help="'local' (a Dask LocalCluster), 'serial' (this process) or a Dask scheduler address")
+    q.add_argument("--workers", type=int, help="Dask workers of the local cluster (default: chains, cores)")
     q.add_argument("--out", default="out/rao")
     q.set_defaults(fn=cmd_rao)
+    q = sub.add_parser("reproduce", help="the paper's figures 3-13 and a report (--quick or --full)")
+    mode = q.add_mutually_exclusive_group()
+    mode.add_argument("--quick", action="store_true", help="coarse settings, minutes (the default)")
+    mode.add_argument("--full", action="store_true", help="production settings (hours to days, see README)")
+    q.add_argument("--out", default="out/reproduce")
+    q.add_argument("--scheduler", default="local", help="Dask: 'local', 'serial' or a scheduler address")
+    q.set_defaults(fn=cmd_reproduce)
+    q = sub.add_parser("stability", help="stability matrix: scenes at the extremes, outcome table")
+    q.add_argument("--long", action="store_true", help="the long runs (modal 2000, SPH 200 periods)")
+    q.add_argument("--out", default="out/stability")
+    q.set_defaults(fn=cmd_stability)
     q = sub.add_parser("demo", help="the main job: lr1 near resonance, modal and SPH (h/dx = 8), 20 s")
     q.add_argument("--out", default="out/demo")
     q.set_defaults(fn=cmd_demo)

@@ -252,6 +252,7 @@ class SPHSolver:
                 "rho_min": float(s[4].min()), "rho_max": float(s[4].max()),
                 "kinetic_energy": float(0.5 * c.breadth * np.sum(self.mass * (s[2] ** 2 + s[3] ** 2))),
                 "potential_energy": self._potential() - self._potential0,
+                "mach": float(np.sqrt(np.max(s[2] ** 2 + s[3] ** 2)) / self.c0),  # WCSPH assumes < 0.1
                 "mass": float(c.breadth * self.mass.sum())}
 
     def snapshot(self) -> dict:

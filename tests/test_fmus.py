@@ -78,47 +78,6 @@ def test_communication_step_converges_at_first_order(fmus):
     assert np.all(orders > 0.9)
 
 
-def test_bad_parameter_is_refused_with_its_name_and_the_host_survives(fmus):
-    scene = load_scene("lr1")
-    sl = Slave(fmus["ModalSloshing"], "modal")
-    params = modal_values(scene)
-    params["fluid_depth"] = 0.5  # above tank_height = 0.3
-    sl.initialize(0.0, 1.0, params)
-    with pytest.raises(FmuStepRefused) as exc:
-        sl.step(0.0, 0.01)
-    assert "fluid_depth" in str(exc.value) and "tank.height" in str(exc.value)
-    assert any(level == "ERROR" and "fluid_depth" in msg for level, msg in sl.messages)
-    sl.close()
-    # the host process goes on: a fresh, valid instance still runs
-    ok = Slave(fmus["ModalSloshing"], "modal2")
-    ok.initialize(0.0, 1.0, modal_values(scene))
-    ok.step(0.0, 0.01)
-    ok.close()
-
-
-def test_non_finite_input_is_discarded_and_the_state_is_kept(fmus):
-    scene = load_scene("lr1")
-    sl = Slave(fmus["ModalSloshing"], "modal")
-    mo = Slave(fmus["TankMotion"], "motion")
-    sl.initialize(0.0, 10.0, modal_values(scene))
-    mo.initialize(0.0, 10.0, motion_values(scene))
-    for k in range(300):
-        sl.set(dict(zip(KINEMATICS, mo.get(KINEMATICS))))
-        sl.step(k * 0.01, 0.01)
-        mo.step(k * 0.01, 0.01)
-    before = sl.get(sl.outputs)
-    kin = dict(zip(KINEMATICS, mo.get(KINEMATICS)))
-    sl.set({**kin, "sway_acc": float("nan")})
-    with pytest.raises(FmuStepRefused) as exc:
-        sl.step(3.0, 0.01)
-    assert "non-finite" in str(exc.value) and "sway_acc" in str(exc.value)
-    assert sl.get(sl.outputs) == before
-    sl.set(kin)
-    sl.step(3.0, 0.01)  # recovers with the same state
-    sl.close()
-    mo.close()
-
-
 def test_master_keeps_what_it_computed_when_a_step_is_refused(fmus, tmp_path):
     """A scene that makes the modal state diverge: the run stops cleanly and the
     rows up to the refusal are on disk."""

@@ -8,7 +8,7 @@ from conftest import LR1, LR2
 from modal_core import ModalCoefficients, ModalConfig, ModalSolver, keulegan_beta, omega_boussinesq, omega_potential, solve_reference
 from modal_core.observe import DRY_BED, TOO_STEEP, liquid_loads
 from modal_core.rhs import quadratic_sums
-from modal_core.sweep import run_branch
+from modal_core.sweep import ModalPeriods
 from motion import G, Harmonic, Motion, MotionConfig
 
 
@@ -124,11 +124,12 @@ def test_small_forced_sway_matches_potential_flow(ratio):
     w = ratio * wr
     period = 2 * np.pi / w
     mot = MotionConfig(sway=Harmonic(A, w), ramp_duration=20 * period)
-    (pt,) = run_branch(cfg, mot, wr, [ratio], "none", [0.0, cfg.length], n_periods=40, window=10)
+    periods = ModalPeriods(cfg, mot, w, [0.0, cfg.length])
+    ext = np.array([periods.period()[0] for _ in range(40)])[-10:]  # extremes over the last 10 of 40 periods
     beta = ModalCoefficients(cfg).beta
     expected = potential_wall_response(cfg.length, cfg.depth, A, w, beta, cfg.modes)
-    left = 0.5 * (pt.extremes[0, 0] - pt.extremes[0, 1])
-    right = 0.5 * (pt.extremes[1, 0] - pt.extremes[1, 1])
+    left = 0.5 * (ext[:, 0, 0].max() - ext[:, 0, 1].min())
+    right = 0.5 * (ext[:, 1, 0].max() - ext[:, 1, 1].min())
     report(f"forced sway ratio {ratio}", eta0_amp=left, etaL_amp=right, potential=expected,
            rel_err=left / expected - 1)
     assert left == pytest.approx(expected, rel=1e-2)

@@ -1,0 +1,69 @@
+"""Figures of `slosh reproduce` (PNG, matplotlib Agg): RAOs, free-surface
+snapshots with the modal solution over the SPH particles, probe time
+series. Each figure carries a caption line saying which solver, resolution
+and number of periods produced it."""
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def _save(fig, path: Path, caption: str) -> Path:
+    fig.text(0.01, 0.005, caption, fontsize=7, ha="left", va="bottom", wrap=True)
+    fig.tight_layout(rect=(0, 0.04, 1, 1))
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=100)
+    plt.close(fig)
+    return path
+
+
+def rao(path, title, curves, column, depth, caption) -> Path:
+    """curves: [(label, rows of rao.csv)], each branch drawn in its sweep order."""
+    fig, ax = plt.subplots(figsize=(8, 4.8))
+    styles = {"up": "o-", "down": "s--", "none": "^:"}
+    for label, rows in curves:
+        for d in ("up", "down", "none"):
+            pts = [r for r in rows if r["direction"] == d]
+            if pts:
+                ax.plot([r["omega_ratio"] for r in pts], [r[column] / depth for r in pts], styles[d], ms=4,
+                        label=f"{label}, {d}")
+    ax.set_xlabel("omega/omega_r")
+    ax.set_ylabel(f"steady max eta/h ({column})")
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return _save(fig, Path(path), caption)
+
+
+def snapshots(path, title, panels, length, depth, caption) -> Path:
+    """panels: [(t, sph_x, sph_y, modal_x, modal_eta or None)]: particles and, as
+    diamonds, the modal free surface h + eta."""
+    fig, axes = plt.subplots(len(panels), 1, figsize=(9, 1.6 * len(panels) + 0.6), sharex=True)
+    for ax, (t, x, y, mx, meta) in zip(list(axes) if len(panels) > 1 else [axes], panels):
+        ax.scatter(x, y, s=1.5, c="tab:blue", lw=0, label="SPH particles")
+        if meta is not None:
+            ax.plot(mx, depth + meta, "kd", ms=3, mfc="none", label="modal h + eta")
+        ax.set_ylabel("y [m]")
+        ax.set_xlim(0, length)
+        ax.set_ylim(0, max(2.2 * depth, float(max(y.max(), (depth + meta).max() if meta is not None else 0)) * 1.05))
+        ax.text(0.01, 0.85, f"t = {t:.2f} s", transform=ax.transAxes, fontsize=8)
+    ax.set_xlabel("x [m]")
+    (axes[0] if len(panels) > 1 else axes).set_title(title)
+    (axes[0] if len(panels) > 1 else axes).legend(fontsize=7, loc="upper right")
+    return _save(fig, Path(path), caption)
+
+
+def series(path, title, curves, depth, caption) -> Path:
+    """curves: [(label, t, eta)] at one probe."""
+    fig, ax = plt.subplots(figsize=(9, 4))
+    for label, t, eta in curves:
+        ax.plot(t, eta / depth, lw=0.8, label=label)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("eta/h")
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return _save(fig, Path(path), caption)

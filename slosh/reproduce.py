@@ -1,0 +1,300 @@
+"""`slosh reproduce`: the paper's comparisons (Figs. 3-13) regenerated as PNG
+and a Markdown report with a table of metrics.
+
+RAOs come from the sweeps of fmus/rao.py (both branches, modal and SPH);
+snapshots and time series from the two solvers driven in lockstep by the
+same kinematics (exact at each SPH step; the modal system holds them over
+the step and sub-steps). QUICK is coarse (h/dx = 4, a few SPH periods per
+point) and is run by a test; FULL is the setting of a production run."""
+
+import json
+import math
+import time
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import numpy as np
+
+from slosh import figures
+from slosh.scene import load_scene
+
+
+@dataclass(frozen=True)
+class Settings:
+    name: str
+    sph_resolution: float
+    modes: int
+    modal_ratios: dict        # scene -> (start, stop, step) of the modal RAO
+    modal_periods: int        # most periods per modal RAO point
+    sph_ratios: dict          # scene -> ratios of the SPH RAO
+    sph_periods: int          # most periods per SPH RAO point
+    window: int               # steady periods / extremes window
+    snapshot_periods: float   # forcing periods run before the snapshot period
+    beating_periods: tuple    # (modal, SPH) periods of Fig. 7
+    general_t_end: float      # [s] of Figs. 8-9
+
+
+QUICK = Settings("quick", 4.0, 32,
+                 {"lr1": (0.8, 1.3, 0.02), "lr2": (0.8, 1.3, 0.02), "insean": (0.9, 1.5, 0.05)}, 100,
+                 {"lr1": (0.95, 1.1), "lr2": (0.95, 1.1), "insean": (1.231, 1.319)}, 3, 2,
+                 2.0, (200, 8), 20.0)
+FULL = Settings("full", 20.0, 64,
+                {"lr1": (0.8, 1.3, 0.01), "lr2": (0.8, 1.3, 0.01), "insean": (0.9, 1.5, 0.01)}, 400,
+                {"lr1": tuple(np.round(np.arange(0.8, 1.301, 0.02), 3)),
+                 "lr2": tuple(np.round(np.arange(0.8, 1.301, 0.02), 3)),
+                 "insean": tuple(np.round(np.arange(0.9, 1.501, 0.04), 3))}, 100, 5,
+                 20.0, (2000, 400), 120.0)
+
+
+def _scene(name, settings, extra=()):
+    return load_scene(name, [f"sph.resolution={settings.sph_resolution}", f"modal.modes={settings.modes}",
+                             "output.plots=false", *extra])
+
+
+def bifurcation(rows, direction):
+    """(ratio before, ratio after) of the largest jump of eta_100_max along a branch
+    (down along 'up', up along 'down') among its valid points, or None below 3 of them."""
+    pts = [r for r in rows if r["direction"] == direction and r["valid"]]
+    if len(pts) < 3:
+        return None
+    v = np.array([r["eta_100_max"] for r in pts])
+    jump = v[1:] / np.maximum(v[:-1], 1e-12)
+    i = int(np.argmin(jump) if direction == "up" else np.argmax(jump))
+    return pts[i]["omega_ratio"], pts[i + 1]["omega_ratio"]
+
+
+def _rao(name, settings, out, scheduler, metrics, times):
+    from fmus.rao import parse_range, sweep
+
+    t0 = time.perf_counter()
+    scene = _scene(name, settings)
+    start, stop, step = settings.modal_ratios[name]
+    modal = sweep(scene, parse_range(f"{start}:{stop}:{step}"), "both", out / f"rao_{name}_modal",
+                  settings.modal_periods, settings.window, "modal", scheduler="serial")
+    sph = sweep(scene, np.array(settings.sph_ratios[name]), "both", out / f"rao_{name}_sph",
+                settings.sph_periods, settings.window, "sph", scheduler=scheduler)
+    for solver, rows in (("modal", modal), ("sph", sph)):
+        for d in ("up", "down"):
+            b = bifurcation(rows, d)
+            metrics.append((name, solver, f"bifurcation, {d} branch (jump between omega/omega_r)",
+                            "-" if b is None else f"{b[0]:.3g} -> {b[1]:.3g}"))
+        metrics.append((name, solver, "points not steady / out of range",
+                        f"{sum(1 - r['steady'] for r in rows)} / {sum(1 - r['valid'] for r in rows)} of {len(rows)}"))
+    by_key = {(r["direction"], round(r["omega_ratio"], 6)): r for r in modal}
+    for col in ("eta_100_max", "eta_099_max", "eta_095_max"):
+        diffs = [s[col] / by_key[(s["direction"], round(s["omega_ratio"], 6))][col] - 1 for s in sph
+                 if (s["direction"], round(s["omega_ratio"], 6)) in by_key and s["valid"]]
+        if diffs:
+            metrics.append((name, "sph vs modal", f"steady {col}: SPH/modal - 1 at the SPH points",
+                            f"mean {np.mean(diffs):+.1%}, range {min(diffs):+.1%} .. {max(diffs):+.1%}"))
+    times[f"rao {name}"] = time.perf_counter() - t0
+    return scene, modal, sph
+
+
+def lockstep(scene, t_end, snap_times=(), probe=0.95, profile_points=49):
+    """SPH and modal driven by the same kinematics to t_end. Returns the time
+    series of eta at x/L = probe (both, every ~0.02 s) and, at each snap time,
+    the particles, the modal profile and the SPH surface profile."""
+    from modal_core import ModalSolver
+    from motion import Motion
+    from sph_core import SPHFailure, SPHSolver
+
+    L = scene.tank.length
+    grid = np.linspace(0.0, L, profile_points)
+    sph = SPHSolver(scene.sph_config(), np.concatenate([[probe * L], grid]))
+    modal, motion = ModalSolver(scene.modal_config()), Motion(scene.motion_config())
+    h = sph.dt
+    n = int(math.ceil(t_end / h))
+    every = max(1, int(round(0.02 / h)))
+    t_rec, e_sph, e_modal, snaps = [], [], [], []
+    pending = sorted(snap_times)
+    failure = ""
+    for k in range(n + 1):
+        t = k * h
+        if k % every == 0 or (pending and t >= pending[0] - 0.5 * h):
+            eta = sph.elevations()
+            valid = modal.validity().ok
+            t_rec.append(t)
+            e_sph.append(eta[0])
+            e_modal.append(modal.elevation([probe * L])[0] if valid else np.nan)
+            if pending and t >= pending[0] - 0.5 * h:
+                pending.pop(0)
+                snaps.append({"t": t, "x": sph.S[0].copy(), "y": sph.S[1].copy(), "grid": grid,
+                              "modal": modal.elevation(grid) if valid else None, "sph": eta[1:].copy()})
+        if k == n:
+            break
+        kin = motion(t)
+        try:
+            sph.advance(t, h, kin)
+        except SPHFailure as exc:  # keep the state it failed in as the last panel
+            failure = str(exc)
+            valid = modal.validity().ok
+            snaps.append({"t": sph.t, "x": sph.S[0].copy(), "y": sph.S[1].copy(), "grid": grid,
+                          "modal": modal.elevation(grid) if valid else None, "sph": sph.elevations()[1:]})
+            break
+        modal.advance(t, h, kin)
+    return {"t": np.array(t_rec), "sph": np.array(e_sph), "modal": np.array(e_modal), "snaps": snaps,
+            "failure": failure, "particles": sph.nf}
+
+
+def _snap_times(scene, settings, n_panels=4):
+    T = 2 * math.pi / scene.motion.sway.omega
+    t0 = scene.motion.ramp_duration + settings.snapshot_periods * T
+    return [t0 + i * T / n_panels for i in range(n_panels)], t0 + T
+
+
+def _profile_metric(snaps, depth):
+    d = [np.sqrt(np.mean((s["sph"] - s["modal"]) ** 2)) / depth for s in snaps if s["modal"] is not None]
+    return f"{np.mean(d):.3f}" if d else "modal out of range"
+
+
+def _caption(scene, settings, what, particles=None):
+    s = f"{settings.name} settings: {what}; modal N = {settings.modes}"
+    if particles is not None:
+        s += f"; SPH h/dx = {settings.sph_resolution:g} ({particles} particles), nu_sph = {scene.sph.viscosity:g} m^2/s"
+    return s
+
+
+def reproduce(settings: Settings, out_dir, scheduler="local") -> dict:
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    metrics, times, files = [], {}, {}
+
+    # Figs. 3 and 6: RAO at x/L = 1, L&R configurations 1 and 2
+    for name, fig in (("lr1", "fig03"), ("lr2", "fig06")):
+        scene, modal, sph = _rao(name, settings, out, scheduler, metrics, times)
+        files[fig] = figures.rao(
+            out / f"{fig}_rao_{name}.png", f"{name}: response amplitude operator at x/L = 1",
+            [("modal", modal), (f"SPH h/dx = {settings.sph_resolution:g}", sph)], "eta_100_max", scene.fluid.depth,
+            _caption(scene, settings, f"modal <= {settings.modal_periods} periods, SPH <= {settings.sph_periods} "
+                     f"periods per point, steady over {settings.window}"))
+        times[fig] = times[f"rao {name}"]
+
+    # Figs. 4 and 5: lr1 snapshots at omega/omega_r = 1.02 and 1.08
+    for ratio, fig in ((1.02, "fig04"), (1.08, "fig05")):
+        files[fig], run, scene = _snapshot_case("lr1", ratio, fig, settings, out, times)
+        metrics.append(("lr1", "sph vs modal", f"surface profile RMS difference / h, omega/omega_r = {ratio}",
+                        _profile_metric(run["snaps"], scene.fluid.depth)))
+
+    # Fig. 7: subharmonic beating, lr2 at omega/omega_r = 0.99, x/L = 0.95
+    t0 = time.perf_counter()
+    scene = _scene("lr2", settings, ["motion.sway.omega_ratio=0.99"])
+    T = 2 * math.pi / scene.motion.sway.omega
+    long_modal = _modal_series(scene, settings.beating_periods[0] * T)
+    run = lockstep(scene, settings.beating_periods[1] * T)
+    files["fig07"] = figures.series(
+        out / "fig07_beating_lr2_0.99.png", "lr2, omega/omega_r = 0.99: eta at x/L = 0.95",
+        [("modal", *long_modal), (f"SPH h/dx = {settings.sph_resolution:g}", run["t"], run["sph"])],
+        scene.fluid.depth, _caption(scene, settings, f"modal {settings.beating_periods[0]} periods, SPH "
+                                    f"{settings.beating_periods[1]} periods", run["particles"]))
+    metrics.append(("lr2", "modal", "modulation period of the per-period maxima at x/L = 0.95 [forcing periods]",
+                    _modulation(long_modal, T, scene.motion.ramp_duration)))
+    times["fig07"] = time.perf_counter() - t0
+
+    # Figs. 8 and 9: general 2D motion
+    t0 = time.perf_counter()
+    scene = _scene("general2d", settings)
+    T = 2 * math.pi / scene.motion.sway.omega
+    t_end = settings.general_t_end
+    snap = [t_end - T + i * T / 4 for i in range(4)]
+    run = lockstep(scene, t_end, snap)
+    files["fig08"] = figures.series(
+        out / "fig08_general2d_095.png", "general 2D motion: eta at x/L = 0.95",
+        [("modal", run["t"], run["modal"]), (f"SPH h/dx = {settings.sph_resolution:g}", run["t"], run["sph"])],
+        scene.fluid.depth, _caption(scene, settings, f"{t_end:g} s", run["particles"]))
+    files["fig09"] = figures.snapshots(
+        out / "fig09_snapshots_general2d.png", "general 2D motion: SPH particles, modal h + eta",
+        [(s["t"], s["x"], s["y"], s["grid"], s["modal"]) for s in run["snaps"]], scene.tank.length,
+        scene.fluid.depth, _caption(scene, settings, f"last period of {t_end:g} s", run["particles"]))
+    half = run["t"] >= 0.5 * t_end
+    diff = run["sph"][half] - run["modal"][half]
+    metrics.append(("general2d", "sph vs modal", "RMS difference / RMS of modal at x/L = 0.95, second half",
+                    f"{np.sqrt(np.nanmean(diff ** 2)) / np.sqrt(np.nanmean(run['modal'][half] ** 2)):.3f}"))
+    metrics.append(("general2d", "sph vs modal", "surface profile RMS difference / h, last period",
+                    _profile_metric(run["snaps"], scene.fluid.depth)))
+    times["fig08"] = times["fig09"] = time.perf_counter() - t0
+
+    # Figs. 10-13: INSEAN, RAOs at x/L = 0.99 and 0.95, snapshots at 1.231 and 1.319
+    scene, modal, sph = _rao("insean", settings, out, scheduler, metrics, times)
+    for fig, col, x in (("fig10", "eta_099_max", "0.99"), ("fig11", "eta_095_max", "0.95")):
+        files[fig] = figures.rao(
+            out / f"{fig}_rao_insean_{x}.png", f"INSEAN: response amplitude operator at x/L = {x}",
+            [("modal", [r for r in modal if r["valid"]]), (f"SPH h/dx = {settings.sph_resolution:g}", sph)],
+            col, scene.fluid.depth,
+            _caption(scene, settings, f"modal points out of range left out "
+                     f"({sum(1 - r['valid'] for r in modal)} of {len(modal)})"))
+        times[fig] = times["rao insean"]
+    for ratio, fig in ((1.231, "fig12"), (1.319, "fig13")):
+        files[fig], run, scene = _snapshot_case("insean", ratio, fig, settings, out, times)
+        flagged = sum(s["modal"] is None for s in run["snaps"])
+        metrics.append(("insean", "modal", f"snapshots at omega/omega_r = {ratio} where the modal state left its range",
+                        f"{flagged} of {len(run['snaps'])}"))
+
+    report = _report(settings, files, metrics, times)
+    (out / "report.md").write_text(report)
+    (out / "report.json").write_text(json.dumps({"settings": asdict(settings), "metrics": metrics,
+                                                 "wall_s": times, "files": {k: str(v) for k, v in files.items()}},
+                                                indent=2, default=str))
+    return {"files": files, "metrics": metrics, "times": times}
+
+
+def _snapshot_case(name, ratio, fig, settings, out, times):
+    """Four instants of one period after the ramp and settings.snapshot_periods:
+    SPH particles with the modal free surface where the modal state is in range."""
+    t0 = time.perf_counter()
+    scene = _scene(name, settings, [f"motion.sway.omega_ratio={ratio}"])
+    snap, t_end = _snap_times(scene, settings)
+    run = lockstep(scene, t_end, snap)
+    path = figures.snapshots(
+        out / f"{fig}_snapshots_{name}_{ratio}.png",
+        f"{name}, omega/omega_r = {ratio}: SPH particles, modal h + eta (where in range)",
+        [(s["t"], s["x"], s["y"], s["grid"], s["modal"]) for s in run["snaps"]], scene.tank.length,
+        scene.fluid.depth, _caption(scene, settings, f"ramp + {settings.snapshot_periods:g} periods"
+                                    + (f"; SPH stopped: {run['failure']}" if run["failure"] else ""),
+                                    run["particles"]))
+    times[fig] = time.perf_counter() - t0
+    return path, run, scene
+
+
+def _modal_series(scene, t_end):
+    """eta at x/L = 0.95 of the modal system alone (exact forcing at each solver step)."""
+    from modal_core import ModalSolver
+    from motion import Motion
+
+    s, m = ModalSolver(scene.modal_config()), Motion(scene.motion_config())
+    dt = 0.02
+    t = np.arange(0.0, t_end + 0.5 * dt, dt)
+    out = np.empty_like(t)
+    x = [0.95 * scene.tank.length]
+    for i, ti in enumerate(t):
+        out[i] = s.elevation(x)[0]
+        s.advance(ti, dt, m(ti + 0.5 * dt))
+    return t, out
+
+
+def _modulation(series, T, ramp):
+    """Dominant period (in forcing periods) of the sequence of per-period maxima after the ramp."""
+    t, eta = series
+    k = np.floor((t - ramp) / T).astype(int)
+    maxima = np.array([eta[k == i].max() for i in range(1, k.max()) if np.any(k == i)])
+    if maxima.size < 16:
+        return "run too short"
+    spec = np.abs(np.fft.rfft(maxima - maxima.mean()))
+    f = np.fft.rfftfreq(maxima.size)
+    i = int(np.argmax(spec[1:]) + 1)
+    return f"{1 / f[i]:.1f} (paper: 18)"
+
+
+def _report(settings, files, metrics, times) -> str:
+    lines = [f"# slosh reproduce ({settings.name})", "",
+             f"SPH h/dx = {settings.sph_resolution:g}, modal N = {settings.modes}; modal RAO <= "
+             f"{settings.modal_periods} periods per point, SPH RAO <= {settings.sph_periods}, steady over "
+             f"{settings.window} periods. Wall times on this machine.", "",
+             "| figure | file | wall [s] |", "|---|---|---|"]
+    for fig in sorted(files):
+        lines.append(f"| {fig} | {Path(files[fig]).name} | {times.get(fig, float('nan')):.1f} |")
+    lines += ["", "## Metrics", "", "| case | solver | metric | value |", "|---|---|---|---|"]
+    lines += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in metrics]
+    lines += ["", "Rows marked 'out of range' are points where the modal state left its range (breaking, "
+              "dry bed): there the two solvers part and only the SPH is shown."]
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,228 @@
+"""Stability at the extremes: scenes at the edges of the input ranges run
+through the solvers directly (no FMI), each with its measured outcome.
+
+For every case: no non-finite value, no SPH particle outside the tank, SPH
+mass bitwise unchanged (fixed particle masses), the modal validity flag and
+the range warnings, the largest |eta|/h at the probes, and the energy growth
+E_max(last quarter) / E_max(second quarter) (kinetic + potential in the tank
+frame for SPH, the linear modal energy for the modal system; above 1.5 on a
+run of >= 20 periods means it is not bounded). `slosh stability` writes the
+table (Markdown and JSON); tests/test_stability.py runs QUICK and checks it."""
+
+import math
+import time
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from slosh.scene import load_scene
+
+GROWTH_LIMIT = 1.5  # energy growth ratio beyond which a long run counts as unbounded
+
+
+@dataclass(frozen=True)
+class Case:
+    name: str
+    solver: str          # "modal" or "sph"
+    scene: str
+    overrides: tuple
+    periods: float       # of the first harmonic of the motion (sway, roll, heave)
+    expect: str = "stable"  # "stable", "flagged" (modal leaves its range), "warned" (outside Boussinesq range),
+    #                         "known failure" (README, Known limitations: recorded, expected to fail)
+
+
+@dataclass
+class Outcome:
+    case: Case
+    periods: float = 0.0
+    seconds: float = 0.0       # simulated
+    wall: float = 0.0
+    finite: bool = True
+    completed: bool = True
+    message: str = ""
+    outside: int = 0
+    mass_exact: bool = True
+    max_eta_over_h: float = 0.0
+    energy_growth: float = float("nan")
+    flagged_at: float = None   # modal: first time the validity flag dropped
+    flag_reason: str = ""
+    warnings: list = field(default_factory=list)
+    probe_rms: float = 0.0      # m, RMS of eta at x/L = 0.95 over the run
+    mach: float = 0.0           # SPH: largest particle speed / c0 met
+
+    @property
+    def verdict(self) -> str:
+        if self.passed:
+            return "pass"
+        return "FAIL (known)" if self.case.expect == "known failure" else "FAIL"
+
+    @property
+    def passed(self) -> bool:
+        long = self.case.periods >= 20
+        bounded = not long or not (self.energy_growth > GROWTH_LIMIT)
+        ok = self.finite or self.flagged_at is not None  # the modal state may diverge only after its flag
+        if self.case.solver == "sph":
+            ok = ok and self.completed and self.outside == 0 and self.mass_exact
+        if self.case.expect == "flagged":
+            ok = ok and self.flagged_at is not None
+        if self.case.expect == "warned":
+            ok = ok and bool(self.warnings)
+        return ok and bounded
+
+
+def _period(scene) -> float:
+    """Period of the first harmonic present (sway, roll, heave); 2 pi/omega_r at rest."""
+    m = scene.motion
+    for d in (m.sway, m.roll, m.heave):
+        if d is not None and d.amplitude > 0:
+            return 2 * math.pi / d.omega
+    return 2 * math.pi / scene.omega_r
+
+
+def _growth(e) -> float:
+    e = np.asarray(e)
+    q = max(1, e.size // 4)
+    second, last = e[q:2 * q].max(initial=0.0), e[-q:].max(initial=0.0)
+    return float(last / second) if second > 0 else float("nan")
+
+
+def run_modal(case: Case, scene) -> Outcome:
+    from modal_core import ModalSolver
+    from motion import Motion
+
+    out = Outcome(case, warnings=scene.modal_warnings())
+    motion, solver = Motion(scene.motion_config()), ModalSolver(scene.modal_config())
+    T = _period(scene)
+    dt, n = T / 40, int(round(case.periods * 40))
+    x = [p * scene.tank.length for p in scene.probes]
+    energy, eta95 = [], []
+    t0 = time.perf_counter()
+    for i in range(n):
+        t = i * dt
+        solver.advance(t, dt, motion(t))
+        eta = solver.elevation(x)
+        if not np.all(np.isfinite(solver.y)):
+            out.finite, out.completed = False, False
+            out.message = f"diverged at t = {t + dt:.4g} s"
+            break
+        v = solver.validity()
+        if not v.ok and out.flagged_at is None:
+            out.flagged_at, out.flag_reason = t + dt, v.reason
+        energy.append(solver.energy())
+        eta95.append(eta[0])
+        out.max_eta_over_h = max(out.max_eta_over_h, float(np.abs(eta).max() / scene.fluid.depth))
+        out.seconds = t + dt
+    out.wall = time.perf_counter() - t0
+    out.periods = out.seconds / T
+    out.energy_growth = _growth(energy)
+    out.probe_rms = float(np.sqrt(np.mean(np.square(eta95)))) if eta95 else 0.0
+    return out
+
+
+def run_sph(case: Case, scene) -> Outcome:
+    from motion import Motion
+    from sph_core import SPHFailure, SPHSolver
+
+    out = Outcome(case)
+    motion = Motion(scene.motion_config())
+    t0 = time.perf_counter()
+    solver = SPHSolver(scene.sph_config(), [p * scene.tank.length for p in scene.probes])
+    mass0, nf = solver.mass.copy(), solver.nf
+    T = _period(scene)
+    n = int(math.ceil(case.periods * T / solver.dt))
+    every = max(1, int(round(T / 20 / solver.dt)))
+    energy, eta95 = [], []
+    try:
+        for i in range(n):
+            t = i * solver.dt
+            solver.advance(t, solver.dt, motion(t))
+            if (i + 1) % every == 0 or i + 1 == n:
+                d = solver.diagnostics()
+                eta = solver.elevations()
+                energy.append(d["kinetic_energy"] + d["potential_energy"])
+                out.mach = max(out.mach, d["mach"])
+                eta95.append(eta[0])
+                out.max_eta_over_h = max(out.max_eta_over_h, float(np.abs(eta).max() / scene.fluid.depth))
+            out.seconds = t + solver.dt
+    except SPHFailure as exc:
+        out.completed, out.message = False, str(exc)
+        out.finite = bool(np.all(np.isfinite(solver.S)))
+        L, H = scene.tank.length, scene.tank.height
+        x, y = solver.S[0], solver.S[1]
+        out.outside = int(np.sum(~((x >= 0) & (x <= L) & (y >= 0) & (y <= H))))
+    out.wall = time.perf_counter() - t0
+    out.periods = out.seconds / T
+    out.mass_exact = solver.nf == nf and np.array_equal(solver.mass, mass0)
+    out.energy_growth = _growth(energy)
+    out.probe_rms = float(np.sqrt(np.mean(np.square(eta95)))) if eta95 else 0.0
+    return out
+
+
+def run_case(case: Case) -> Outcome:
+    scene = load_scene(case.scene, list(case.overrides))
+    return (run_modal if case.solver == "modal" else run_sph)(case, scene)
+
+
+_TINY = ("motion.sway.amplitude=1.175e-6", "motion.sway.omega_ratio=0.9")
+_HUGE = ("motion.sway.amplitude=0.18", "motion.sway.omega_ratio=1.0")  # A/h = 3
+_SHALLOW = ("fluid.depth=0.01175",)   # h/L = 0.01
+_DEEP = ("fluid.depth=0.5875", "tank.height=1.2")  # h/L = 0.5
+_ROLL30 = ("motion.sway.amplitude=0", "motion.roll.amplitude=0.5236", "motion.roll.omega_ratio=0.5",
+           "motion.ramp.duration=6.0", "tank.height=0.8")
+_SPH = ("sph.resolution=5",)
+
+
+def _ratio(r):
+    return ("motion.sway.amplitude=0.001175", f"motion.sway.omega_ratio={r}")
+
+
+QUICK = (
+    Case("tiny amplitude A/L = 1e-6", "modal", "lr1", _TINY, 50),
+    Case("A/L = 1e-5 (linear reference of the line above)", "modal", "lr1",
+         ("motion.sway.amplitude=1.175e-5", "motion.sway.omega_ratio=0.9"), 50),
+    Case("tiny amplitude A/L = 1e-6", "sph", "lr1", _TINY + _SPH, 3),
+    Case("at rest (noise floor of the line above)", "sph", "lr1", ("motion.sway.amplitude=0",) + _SPH, 3),
+    Case("huge amplitude A/h = 3, omega/omega_r = 1", "modal", "lr1", _HUGE, 10, "flagged"),
+    Case("very shallow h/L = 0.01", "modal", "lr1", _SHALLOW, 20, "warned"),
+    Case("huge amplitude A/h = 3, omega/omega_r = 1, c0 = 25 m/s", "sph", "lr1",
+         _HUGE + _SPH + ("sph.sound_speed=25",), 3),
+    Case("very shallow h/L = 0.01", "sph", "lr1", _SHALLOW + _SPH, 0.15),
+    Case("deep h/L = 0.5", "modal", "lr1", _DEEP, 20, "warned"),
+    Case("deep h/L = 0.5", "sph", "lr1", _DEEP + _SPH, 10),
+    *[Case(f"omega/omega_r = {r}, A/L = 1e-3", "modal", "lr1", _ratio(r), 20) for r in (0.1, 0.5, 2, 5)],
+    Case("omega/omega_r = 0.1, A/L = 1e-3", "sph", "lr1", _ratio(0.1) + _SPH, 0.3),
+    Case("omega/omega_r = 5, A/L = 1e-3", "sph", "lr1", _ratio(5) + _SPH, 10),
+    Case("roll 30 deg, omega/omega_r = 0.5", "modal", "lr1", _ROLL30, 5, "flagged"),
+    Case("roll 30 deg, omega/omega_r = 0.5, c0 = 20 m/s", "sph", "lr1", _ROLL30 + _SPH + ("sph.sound_speed=20",), 1.4),
+    Case("sway + heave + roll (general2d)", "modal", "general2d", (), 100),
+    Case("sway + heave + roll (general2d)", "sph", "general2d", _SPH, 4),
+    Case("long: lr1 omega/omega_r = 0.9", "modal", "lr1", ("motion.sway.omega_ratio=0.9",), 200),
+    Case("long: lr1 omega/omega_r = 0.9", "sph", "lr1", ("motion.sway.omega_ratio=0.9",) + _SPH, 20),
+)
+LONG = (
+    Case("huge amplitude A/h = 3, omega/omega_r = 1, c0 = 25 m/s", "sph", "lr1",
+         _HUGE + _SPH + ("sph.sound_speed=25",), 10, "known failure"),
+    Case("long: lr1 omega/omega_r = 0.9", "modal", "lr1", ("motion.sway.omega_ratio=0.9",), 2000),
+    Case("long: lr1 omega/omega_r = 0.9", "sph", "lr1", ("motion.sway.omega_ratio=0.9",) + _SPH, 200),
+)
+
+
+def markdown(outcomes) -> str:
+    head = ("| case | solver | periods (s) | wall [s] | outcome | max abs(eta)/h | energy growth | "
+            "eta RMS at 0.95 [m] | Mach | notes |\n|---|---|---|---|---|---|---|---|---|---|\n")
+    rows = []
+    for o in outcomes:
+        notes = [o.message] if o.message else []
+        if o.flagged_at is not None:
+            notes.append(f"modal flag at t = {o.flagged_at:.3g} s: {o.flag_reason}")
+        notes += o.warnings
+        if o.case.solver == "sph":
+            notes.append(f"{o.outside} outside, mass {'exact' if o.mass_exact else 'CHANGED'}")
+        rows.append(f"| {o.case.name} | {o.case.solver} | {o.periods:.3g} ({o.seconds:.4g}) | {o.wall:.1f} | "
+                    f"{o.verdict} | {o.max_eta_over_h:.3g} | {o.energy_growth:.3g} | "
+                    f"{o.probe_rms:.3g} | {f'{o.mach:.2g}' if o.case.solver == 'sph' else '-'} | {'; '.join(notes)} |")
+    return head + "\n".join(rows) + "\n"
+
+
+def as_json(outcomes) -> list:
+    return [{**asdict(o), "case": asdict(o.case), "passed": o.passed} for o in outcomes]

@@ -1,0 +1,60 @@
+"""One frequency of a sweep with the delta-SPH solver: whole forcing periods
+of the sway at omega, from the settled layer (with the scene's ramp) or from
+the particle state of the previous frequency (no ramp). The sweep itself
+(continuation, steady state, scheduling) is fmus/rao.py."""
+
+import numpy as np
+
+from motion import Motion
+from motion.config import MotionConfig, sway_at
+from sph_core.config import SPHConfig
+from sph_core.solver import SPHFailure, SPHSolver
+
+SAMPLES_PER_PERIOD = 40  # probe readings per period for the extremes (cf. 0.01 s at lr1's 3 s period: 300)
+
+
+class SPHPeriods:
+    """period() -> (extremes (n_probes, 2): max, min of eta [m] over the period,
+    code 0, or 1 once the SPH run failed). The SPH step divides the period
+    (n = ceil(T/dt) equal steps); the kinematics are exact at each step's start."""
+
+    def __init__(self, cfg: SPHConfig, motion: MotionConfig, omega: float, probes_x, state0=None,
+                 samples=SAMPLES_PER_PERIOD):
+        warm = state0 is not None
+        self.solver = SPHSolver(cfg if not warm else _no_settle(cfg), probes_x)
+        if warm:
+            self.solver.restore({**state0, "t": 0.0})
+        self.motion = Motion(sway_at(motion, omega, warm))
+        self.T = 2.0 * np.pi / omega
+        self.n = int(np.ceil(self.T / self.solver.dt))
+        self.every = max(1, self.n // samples)
+        self.t = 0.0
+        self.failed = None
+
+    def period(self):
+        s, h = self.solver, self.T / self.n
+        ext = np.array([[-np.inf, np.inf]] * s.probes_x.size)
+        if self.failed:
+            return ext, 1
+        try:
+            for k in range(self.n):
+                t = self.t + k * h
+                s.advance(t, h, self.motion(t))
+                if (k + 1) % self.every == 0 or k + 1 == self.n:
+                    eta = s.elevations()
+                    ext[:, 0] = np.maximum(ext[:, 0], eta)
+                    ext[:, 1] = np.minimum(ext[:, 1], eta)
+        except SPHFailure as exc:
+            self.failed = str(exc)
+            return ext, 1
+        self.t += self.T
+        return ext, 0
+
+    def state(self) -> dict:
+        return self.solver.state()
+
+
+def _no_settle(cfg: SPHConfig) -> SPHConfig:
+    from dataclasses import replace
+
+    return replace(cfg, settle=0.0)

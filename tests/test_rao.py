@@ -1,0 +1,106 @@
+"""Issue 4: frequency sweeps with continuation, steady-state detection,
+restartable output and Dask scheduling (fmus/rao.py)."""
+
+import csv
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from fmus.rao import compute_point, chains, parse_range, steady, sweep
+from slosh.scene import load_scene
+
+pytestmark = pytest.mark.integration
+RATIOS = "0.8:1.3:0.04"
+
+
+def rows_of(path):
+    return list(csv.DictReader(open(path)))
+
+
+def branch(rows, d):
+    return {round(float(r["omega_ratio"]), 6): float(r["eta_100_max"]) for r in rows if r["direction"] == d}
+
+
+@pytest.fixture(scope="module")
+def serial(tmp_path_factory):
+    out = tmp_path_factory.mktemp("serial")
+    sweep(load_scene("lr1", ["output.plots=false"]), parse_range(RATIOS), "both", out, scheduler="serial")
+    return out
+
+
+def test_continuation_branches_differ_inside_the_band_and_agree_outside(serial):
+    """lr1, modal: followed upwards the response stays on the large solution
+    beyond the jump of the branch followed downwards (hysteresis): inside
+    1.1 <= omega/omega_r <= 1.2 the up branch is above twice the down branch at
+    two points at least. Away from resonance and bifurcation (below 0.95, above
+    1.22) there is one steady state, reached from both sides to 2%: what the
+    free mode-1 transient (decay time 2/beta_1 = 61 s) leaves after the 50-100
+    periods that the steady-state test (5 periods within 0.5%) lets run."""
+    rows = rows_of(serial / "rao.csv")
+    up, down = branch(rows, "up"), branch(rows, "down")
+    ratios = sorted(up)
+    print("MEASURED up/down eta_100_max/h:", {r: (round(up[r] / 0.06, 3), round(down[r] / 0.06, 3)) for r in ratios})
+    inside = [r for r in ratios if 1.1 <= r <= 1.2 and up[r] > 2 * down[r]]
+    assert len(inside) >= 2, inside
+    outside = [r for r in ratios if r < 0.95 or r > 1.22]
+    worst = max(abs(up[r] / down[r] - 1) for r in outside)
+    print(f"MEASURED branches differ by > 2x at {inside}; outside they agree to {worst:.2%}")
+    assert len(outside) >= 6 and worst < 0.02
+
+
+def test_steady_state_is_detected_or_reported():
+    """A damped off-resonance point stops early (steady); the subharmonic
+    beating of L&R configuration 2 at omega/omega_r = 0.99 never settles and
+    runs to the limit with steady = 0."""
+    calm = chains(load_scene("lr1"), [0.8], "none", "modal", 200, 5, 5e-3)[0][0]
+    settled, _ = compute_point(calm)
+    assert settled["steady"] == 1 and settled["periods"] < 200
+    beat = chains(load_scene("lr2"), [0.99], "none", "modal", 120, 5, 5e-3)[0][0]
+    row, _ = compute_point(beat)
+    print(f"MEASURED steady detection: lr1 0.8 steady after {settled['periods']} periods; "
+          f"lr2 0.99 steady = {row['steady']} after {row['periods']}")
+    assert row["steady"] == 0 and row["periods"] == 120
+    assert not steady([(1.0, -1.0), (1.1, -1.0)], 1, 0.01) and steady([(1.0, -1.0), (1.001, -1.0)], 1, 0.01)
+
+
+def test_killed_sweep_restarts_to_the_same_csv(serial, tmp_path):
+    args = [sys.executable, "-m", "slosh.cli", "rao", "lr1", "--omega-ratio", RATIOS, "--direction", "both",
+            "--scheduler", "serial", "--set", "output.plots=false", "--out", str(tmp_path)]
+    p = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while time.time() < deadline and p.poll() is None:
+        if (tmp_path / "rao.csv").exists() and len((tmp_path / "rao.csv").read_text().splitlines()) > 8:
+            break
+        time.sleep(0.02)
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    kept = len((tmp_path / "rao.csv").read_text().splitlines()) - 1
+    assert 0 < kept < 26, "the sweep must be killed mid-way"
+    assert subprocess.run(args, capture_output=True).returncode == 0
+    print(f"MEASURED killed after {kept} of 26 points; restarted")
+    assert (tmp_path / "rao.csv").read_bytes() == (serial / "rao.csv").read_bytes()
+
+
+def test_dask_and_serial_give_identical_numbers(serial, tmp_path):
+    """The same sweep on a Dask LocalCluster (two worker processes, the two
+    branches in parallel) writes the same rao.csv, byte for byte."""
+    pytest.importorskip("dask.distributed")
+    sweep(load_scene("lr1", ["output.plots=false"]), parse_range(RATIOS), "both", tmp_path, scheduler="local",
+          workers=2)
+    assert (tmp_path / "rao.csv").read_bytes() == (serial / "rao.csv").read_bytes()
+
+
+def test_sph_sweep_continues_from_the_particle_state(tmp_path):
+    """Two SPH points per branch (h/dx = 4, at most 3 periods): serial and Dask
+    agree to the last bit; each chain keeps its particle state for the next point."""
+    pytest.importorskip("dask.distributed")
+    scene = load_scene("lr1", ["sph.resolution=4", "output.plots=false"])
+    a = sweep(scene, np.array([1.0, 1.1]), "both", tmp_path / "a", 3, 1, "sph", scheduler="serial")
+    b = sweep(scene, np.array([1.0, 1.1]), "both", tmp_path / "b", 3, 1, "sph", scheduler="local", workers=2)
+    assert (tmp_path / "a" / "rao.csv").read_bytes() == (tmp_path / "b" / "rao.csv").read_bytes()
+    assert len(a) == len(b) == 4 and all(r["valid"] for r in a)
+    assert (tmp_path / "a" / "states" / "up_1.npz").exists()

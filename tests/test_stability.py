@@ -1,0 +1,48 @@
+"""Issue 6, item 4: the stability matrix (slosh/stability.py QUICK) at coarse
+settings; README "Stability at the extremes" holds its table
+(`slosh stability` writes it; `--long` the 2000- and 200-period runs)."""
+
+import pytest
+
+from slosh.stability import QUICK, markdown, run_case
+
+pytestmark = pytest.mark.slow
+
+
+@pytest.fixture(scope="module")
+def outcomes():
+    out = {}
+    for case in QUICK:
+        out[(case.name, case.solver)] = run_case(case)
+    print("\nMEASURED stability matrix\n" + markdown(list(out.values())))
+    return out
+
+
+@pytest.mark.parametrize("case", QUICK, ids=[f"{c.solver}:{c.name}" for c in QUICK])
+def test_case_passes(outcomes, case):
+    """No NaN (the modal state may diverge only after it was flagged), no SPH
+    particle outside, SPH mass bitwise unchanged, modal flag or warning where
+    expected, energy growth <= 1.5 over runs of >= 20 periods."""
+    o = outcomes[(case.name, case.solver)]
+    assert o.passed, markdown([o])
+    assert o.periods >= 0.999 * case.periods or o.flagged_at is not None, markdown([o])
+
+
+def test_tiny_amplitude_is_linear_in_the_modal_system(outcomes):
+    """A/L = 1e-6 against 1e-5: the same response per metre of forcing to 1e-4
+    (the quadratic terms scale with A: relative 1e-5 here); no noise floor."""
+    tiny = outcomes[("tiny amplitude A/L = 1e-6", "modal")]
+    ref = outcomes[("A/L = 1e-5 (linear reference of the line above)", "modal")]
+    ratio = (tiny.probe_rms / 1e-6) / (ref.probe_rms / 1e-5)
+    print(f"MEASURED modal response per unit amplitude, 1e-6 over 1e-5: {ratio:.8f}")
+    assert abs(ratio - 1) < 1e-4
+
+
+def test_tiny_forcing_adds_no_noise_to_sph(outcomes):
+    """SPH at A/L = 1e-6 against the same tank at rest: the wall response
+    (~1e-6 m) lies below the still-water noise floor, and the forced run's
+    probe RMS stays within 20% of it (no noise excited by the forcing)."""
+    tiny = outcomes[("tiny amplitude A/L = 1e-6", "sph")]
+    rest = outcomes[("at rest (noise floor of the line above)", "sph")]
+    print(f"MEASURED SPH probe RMS forced {tiny.probe_rms:.3g} m, at rest {rest.probe_rms:.3g} m")
+    assert tiny.probe_rms < 1.2 * rest.probe_rms
