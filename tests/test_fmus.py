@@ -114,3 +114,19 @@ def test_sph_fmu_equals_sph_core_driven_directly(fmus, tmp_path):
     assert r.signal("sph.steps")[-1] == s.steps
     vtk = sorted((tmp_path / "snaps").glob("sph_*.vtk"))
     assert len(vtk) == 4 and "POINTS" in vtk[-1].read_text()[:200]
+
+
+def test_a_modal_only_run_never_imports_sph_core(fmus):
+    """Model only what the scene requires: a modal co-simulation in a fresh
+    process builds no SPH FMU and never imports (or compiles) sph_core."""
+    import subprocess
+    import sys
+
+    code = ("import sys; from fmus.master import cosimulate; from slosh.scene import load_scene; "
+            f"r = cosimulate(load_scene('lr1', ['run.t_end=0.5']), {{k: r'{fmus['TankMotion']}' if k == 'TankMotion' "
+            f"else r'{fmus['ModalSloshing']}' for k in ('TankMotion', 'ModalSloshing')}}); "
+            "assert r.completed, r.message; "
+            "print(sorted(m for m in sys.modules if m.split('.')[0] == 'sph_core'))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    assert out.returncode == 0, out.stderr[-2000:]
+    assert out.stdout.strip().splitlines()[-1] == "[]"
