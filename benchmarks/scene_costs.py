@@ -1,6 +1,6 @@
 """What a scene pays for features it does not use (issue 5, items 4 and 5).
 
-In one run, interleaved repeats (median of each), ratios against a baseline:
+In one run, interleaved repeats (the fastest of each), ratios against a baseline:
 - SPH steps of a sway-only lr1 scene against the same scene with a zero roll
   declared, and with a roll present (1e-9 rad: the rotational terms run);
 - SPH communication steps with the three probes read against none;
@@ -13,7 +13,6 @@ Writes benchmarks/results/scene_costs.json. Not a test: figures only.
 
 import json
 import os
-import statistics
 import subprocess
 import sys
 import tempfile
@@ -43,12 +42,14 @@ def sph_steps(overrides, steps, probes=False):
 
 
 def interleaved(variants: dict, repeats: int) -> dict:
-    """Median wall time of each variant, the variants run in turn `repeats` times."""
+    """Fastest wall time of each variant (the least disturbed by the rest of
+    the machine), the variants run in turn `repeats` times, the order rotated."""
     times = {k: [] for k in variants}
-    for _ in range(repeats):
-        for k, fn in variants.items():
-            times[k].append(fn())
-    return {k: statistics.median(v) for k, v in times.items()}
+    keys = list(variants)
+    for r in range(repeats):
+        for k in keys[r % len(keys):] + keys[:r % len(keys)]:
+            times[k].append(variants[k]())
+    return {k: min(v) for k, v in times.items()}
 
 
 def fmu_snapshots(tmp, interval, t_end):
@@ -106,7 +107,7 @@ print(json.dumps({"sph_core_imported": any(m == 'sph_core' or m.startswith('sph_
 
 
 def main(quick=False):
-    steps, repeats = (20, 2) if quick else (200, 5)
+    steps, repeats = (20, 2) if quick else (200, 8)
     out = {"steps": steps, "repeats": repeats}
     sway = ["motion.sway.omega_ratio=0.9"]
     t = interleaved({

@@ -228,10 +228,10 @@ def sweep(scene, ratios, direction="up", out_dir=".", n_periods=100, window=5, s
     folder = SweepFolder(out_dir)
     done = folder.finished()
     cores = os.cpu_count() or 1
-    plan = chains(scene, ratios, direction, solver, n_periods, window, tol)
-    n_workers = max(1, min(workers or cores, len(plan), cores))
-    if scheduler != "serial":
-        plan = chains(scene, ratios, direction, solver, n_periods, window, tol, max(1, cores // n_workers))
+    n_chains = len(ratios) if direction == "none" else 2 if direction == "both" else 1
+    n_workers = max(1, min(workers or cores, n_chains, cores))
+    threads = 0 if scheduler == "serial" else max(1, cores // n_workers)  # numba threads per worker
+    plan = chains(scene, ratios, direction, solver, n_periods, window, tol, threads)
     todo = []  # (chain remainder, previous (row, state) or None)
     for chain in plan:
         i = 0

@@ -9,7 +9,6 @@ State y = [H_1..H_N, U_1..U_N] in m and m/s; F1, F2 the uniform forcing [m/s^2].
 """
 
 import numba as nb
-import numpy as np
 
 
 @nb.njit(cache=True, nogil=True)

@@ -295,6 +295,7 @@ def _report(settings, files, metrics, times) -> str:
         lines.append(f"| {fig} | {Path(files[fig]).name} | {times.get(fig, float('nan')):.1f} |")
     lines += ["", "## Metrics", "", "| case | solver | metric | value |", "|---|---|---|---|"]
     lines += [f"| {a} | {b} | {c} | {d} |" for a, b, c, d in metrics]
-    lines += ["", "Rows marked 'out of range' are points where the modal state left its range (breaking, "
-              "dry bed): there the two solvers part and only the SPH is shown."]
+    lines += ["", "Points out of range are those where the modal state left its range (breaking, dry bed) "
+              "or the SPH run failed: there the two solvers part and the RAO figures leave the modal points "
+              "out. SPH/modal differences at points that are not steady compare transients, not the solvers."]
     return "\n".join(lines) + "\n"

@@ -5,8 +5,6 @@ import pytest
 from fmpy.validation import validate_fmu
 
 from fmus.master import cosimulate
-from fmus.parameters import KINEMATICS, modal_values, motion_values
-from fmus.slave import FmuStepRefused, Slave
 from modal_core import ModalSolver, solve_reference
 from slosh.scene import load_scene
 
