@@ -109,4 +109,5 @@ class SPHSloshing(Fmi2Slave):
         return adapter.guarded(self, "SPHSloshing.do_step", self._step, current_time, step_size)
 
 
-adapter.with_fmu_state(SPHSloshing, ("_refusal", "_initialized", "_warned", "_next_snapshot", "_snapshots"), SPH_PARAMETERS)
+adapter.with_fmu_state(SPHSloshing, ("_refusal", "_initialized", "_warned", "_next_snapshot", "_snapshots"),
+                       SPH_PARAMETERS)
