@@ -110,10 +110,12 @@ def _reopen_signals(path: Path, columns, k: int):
     if not lines or lines[0] != columns or len(lines) - 1 < k:
         raise ResumeError(f"{path} does not hold the {k} rows the checkpoint expects")
     rows = [[float(x) for x in line] for line in lines[1:k + 1]]
-    with open(path, "w", newline="") as f:
+    tmp = path.with_suffix(".tmp")
+    with open(tmp, "w", newline="") as f:  # atomic: a kill here leaves the old file whole
         w = csv.writer(f)
         w.writerow(columns)
         w.writerows(lines[1:k + 1])
+    os.replace(tmp, path)
     return rows, open(path, "a", newline="")
 
 
