@@ -10,9 +10,12 @@ exitInitializationMode keeps refusing every step, with the same message."""
 import math
 import traceback
 
+import numpy as np
+
 from pythonfmu import Boolean, Fmi2Causality, Fmi2Variability, Integer, Real, String
 from pythonfmu.enums import Fmi2Status
 
+from fmus.archive import pack, unpack
 from fmus.parameters import KINEMATICS
 from slosh.scene import G
 
@@ -94,14 +97,15 @@ def refuse(slave, message):
 
 def inputs_usable(slave, t) -> bool:
     """False, logged at fmi2Error, if kinematics inputs are NaN or infinite (named)
-    or the tank-normal effective gravity g cos(theta) + heave_acc cos(theta)
-    - sway_acc sin(theta) (DESIGN section 3) is <= 0: the liquid would leave the bottom."""
+    or the effective gravity normal to the bottom (motion.effective_gravity) is
+    <= 0: the liquid would leave the bottom."""
+    from motion import effective_gravity
+
     bad = [n for n in KINEMATICS if not math.isfinite(getattr(slave, n))]
     if bad:
         log_error(slave, f"non-finite inputs {bad} at t = {t:g} s; step refused, state unchanged")
         return False
-    c, s = math.cos(slave.roll), math.sin(slave.roll)
-    geff = G * c + slave.heave_acc * c - slave.sway_acc * s
+    geff = effective_gravity(np.array([getattr(slave, n) for n in KINEMATICS]), G)
     if geff <= 0.0:
         log_error(slave, f"effective gravity {geff:.4g} m/s^2 <= 0 at t = {t:g} s (heave_acc = "
                   f"{slave.heave_acc:.4g} m/s^2): the liquid would leave the tank bottom, which this solver "
@@ -112,7 +116,7 @@ def inputs_usable(slave, t) -> bool:
 
 # --- FMU state (fmi2GetFMUstate / fmi2SetFMUstate / serialization) -------------
 # pythonfmu keeps the Python object returned by _get_fmu_state as the FMU state
-# and serializes it with the class's static _fmu_state_to_bytes. with_fmu_state
+# and serializes it with the class's static _fmu_state_to_bytes (fmus.archive). with_fmu_state
 # binds the functions below to an FMU class; STATE_ATTRS names the private
 # attributes that evolve during a run; the solver (if any) has state()/restore().
 
@@ -122,8 +126,8 @@ def with_fmu_state(cls, state_attrs, parameter_specs):
     cls.PARAMETER_NAMES = tuple(spec[0] for spec in parameter_specs)
     cls._get_fmu_state = get_fmu_state
     cls._set_fmu_state = set_fmu_state
-    cls._fmu_state_to_bytes = staticmethod(state_to_bytes)
-    cls._fmu_state_from_bytes = staticmethod(state_from_bytes)
+    cls._fmu_state_to_bytes = staticmethod(pack)
+    cls._fmu_state_from_bytes = staticmethod(unpack)
     return cls
 
 
@@ -154,48 +158,3 @@ def set_fmu_state(slave, state: dict) -> None:
             slave._solver.restore(state["solver"])
     except Exception as exc:  # an FMU must not crash its host
         refuse(slave, f"fmi2SetFMUstate failed: {exc}")
-
-
-def state_to_bytes(state: dict) -> bytes:
-    """Serialize without pickle: arrays into an .npz archive, the rest as JSON."""
-    import io
-    import json
-
-    import numpy as np
-
-    arrays = {}
-
-    def encode(node):
-        if isinstance(node, dict):
-            return {k: encode(v) for k, v in node.items()}
-        if isinstance(node, np.ndarray):
-            key = f"a{len(arrays)}"
-            arrays[key] = node
-            return {"__array__": key}
-        if isinstance(node, np.generic):
-            return node.item()
-        return node
-
-    meta = json.dumps(encode(state)).encode("utf-8")
-    buf = io.BytesIO()
-    np.savez(buf, __meta__=np.frombuffer(meta, dtype=np.uint8), **arrays)
-    return buf.getvalue()
-
-
-def state_from_bytes(data: bytes) -> dict:
-    import io
-    import json
-
-    import numpy as np
-
-    with np.load(io.BytesIO(bytes(data)), allow_pickle=False) as z:
-        arrays = {k: z[k] for k in z.files}
-
-    def decode(node):
-        if isinstance(node, dict):
-            if set(node) == {"__array__"}:
-                return arrays[node["__array__"]].copy()
-            return {k: decode(v) for k, v in node.items()}
-        return node
-
-    return decode(json.loads(arrays.pop("__meta__").tobytes().decode("utf-8")))

@@ -11,7 +11,7 @@ Both are first order in dt; they differ by the sign of the half-step shift.
 Every output is recorded at each t_k and written to signals.csv as it goes.
 Every run.checkpoint_interval seconds, and when asked to stop (SIGINT or
 SIGTERM in the CLI), the serialized FMU states are written to checkpoint.npz
-beside signals.csv; `resume=True` continues from it to the same result as an
+beside signals.csv (fmus.archive); `resume=True` continues from it to the same result as an
 uninterrupted run. A step refused by an FMU (Discard, Error) ends the run
 cleanly: what was recorded so far stays on disk and the reason is returned."""
 
@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from fmus.archive import pack, unpack, write_atomic
 from fmus.parameters import KINEMATICS, modal_values, motion_values, sph_values
 from fmus.progress import Progress
 from fmus.slave import FmuStepRefused, Slave
@@ -77,24 +78,17 @@ def _scene_key(scene) -> str:
 
 
 def write_checkpoint(path: Path, scene, k: int, slaves) -> None:
-    """FMU states at t_k (rows 0..k-1 written); atomic (temporary file, then rename)."""
-    blobs = {f"fmu_{name}": np.frombuffer(sl.save_state(), dtype=np.uint8) for name, sl, _ in slaves}
-    meta = json.dumps({"k": k, "scene": _scene_key(scene)}).encode("utf-8")
-    tmp = path.with_suffix(".tmp.npz")
-    with open(tmp, "wb") as f:
-        np.savez(f, __meta__=np.frombuffer(meta, dtype=np.uint8), **blobs)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+    """FMU states at t_k (rows 0..k-1 written), written atomically (fmus.archive)."""
+    blobs = {name: np.frombuffer(sl.save_state(), dtype=np.uint8) for name, sl, _ in slaves}
+    write_atomic(path, pack({"k": k, "scene": _scene_key(scene), "fmu": blobs}))
 
 
 def read_checkpoint(path: Path, scene):
     """(k, {instance: state bytes}) of a checkpoint written for this scene."""
     if not path.is_file():
         raise ResumeError(f"no {path.name} in {path.parent} to resume from (a completed run removes it)")
-    with np.load(path, allow_pickle=False) as z:
-        meta = json.loads(z["__meta__"].tobytes().decode("utf-8"))
-        blobs = {k[4:]: z[k].tobytes() for k in z.files if k.startswith("fmu_")}
+    meta = unpack(path.read_bytes())
+    blobs = {name: b.tobytes() for name, b in meta["fmu"].items()}
     if meta["scene"] != _scene_key(scene):
         old, new = _flatten(json.loads(meta["scene"])), _flatten(json.loads(_scene_key(scene)))
         diff = sorted(k for k in set(old) | set(new) if old.get(k) != new.get(k))

@@ -27,6 +27,7 @@ from pathlib import Path
 
 import numpy as np
 
+from fmus.archive import pack, unpack, write_atomic
 from fmus.progress import Progress
 
 COLUMNS = ("omega_ratio", "direction", "eta_095_max", "eta_099_max", "eta_100_max", "eta_100_min", "valid",
@@ -163,17 +164,12 @@ class SweepFolder:
 
     def load_state(self, key):
         p = self._state_path(key)
-        if not p.exists():
-            return None
-        with np.load(p, allow_pickle=False) as z:
-            return {k: (z[k] if z[k].ndim else z[k].item()) for k in z.files}
+        return unpack(p.read_bytes()) if p.exists() else None
 
     def record(self, key, row, state) -> None:
         """State first (atomic), then the row, flushed: a row implies its state."""
         if state is not None:
-            tmp = self._state_path(key).with_suffix(".tmp.npz")
-            np.savez(tmp, **state)
-            os.replace(tmp, self._state_path(key))
+            write_atomic(self._state_path(key), pack(state))
         new = not self.csv.exists() or self.csv.stat().st_size == 0
         with open(self.csv, "a", newline="") as f:
             w = csv.DictWriter(f, fieldnames=COLUMNS)

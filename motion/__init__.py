@@ -4,7 +4,7 @@ force felt by the liquid in the tank frame (DESIGN section 3)."""
 
 from motion.config import Harmonic, MotionConfig, MotionTable
 from motion.kinematics import KINEMATICS_NAMES, Motion
-from motion.body_force import G, body_force, body_force_at_axis, body_force_field
+from motion.body_force import G, body_force, body_force_at_axis, body_force_field, effective_gravity
 
 __all__ = [
     "Harmonic",
@@ -15,5 +15,6 @@ __all__ = [
     "body_force",
     "body_force_at_axis",
     "body_force_field",
+    "effective_gravity",
     "G",
 ]

@@ -25,6 +25,14 @@ def translational_force(kin, g):
 
 
 @nb.njit(cache=True)
+def effective_gravity(kin, g):
+    """Effective gravity normal to the tank bottom at the roll axis [m/s^2]:
+    -f_y = g cos(theta) + heave_acc cos(theta) - sway_acc sin(theta); <= 0
+    means the liquid would leave the bottom."""
+    return -translational_force(kin, g)[1]
+
+
+@nb.njit(cache=True)
 def body_force(kin, x, y, u, v, x0, y0, g, with_roll, fx, fy):
     """Fill fx, fy (arrays like x) with the body force at points (x, y) moving
     at (u, v) in the tank frame. with_roll=False skips the rotational terms

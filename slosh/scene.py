@@ -216,18 +216,15 @@ class Scene:
     def min_effective_gravity(self):
         """(smallest -f_y [m/s^2] at the roll axis over [0, t_end], its time [s];
         the first value <= 0 and its time if there is one):
-        the tank-normal effective gravity g cos(theta) + heave_acc cos(theta)
-        - sway_acc sin(theta) (DESIGN section 3), sampled at 40 points per
+        motion.effective_gravity (DESIGN section 3), sampled at 40 points per
         shortest forcing period (2001 at least, 200001 at most)."""
-        from motion import Motion
+        from motion import Motion, effective_gravity
 
         m = self.motion
         omegas = [d.omega for d in (m.sway, m.heave, m.roll) if d is not None and d.amplitude > 0]
         n = 2001 if not omegas else int(min(200001, max(2001, 40 * self.run.t_end * max(omegas) / (2 * math.pi))))
         t = np.linspace(0.0, self.run.t_end, n)
-        k = Motion(self.motion_config()).sample(t)
-        c, s = np.cos(k[:, 6]), np.sin(k[:, 6])
-        geff = G * c + k[:, 5] * c - k[:, 2] * s
+        geff = np.array([effective_gravity(kin, G) for kin in Motion(self.motion_config()).sample(t)])
         below = np.flatnonzero(geff <= 0.0)
         i = int(below[0]) if below.size else int(np.argmin(geff))
         return float(geff[i]), float(t[i])

@@ -87,11 +87,11 @@ def test_bad_inputs_during_a_run_are_discarded_and_the_state_is_kept(fmus, solve
 
 def _solver_state_equal(sl, blob) -> bool:
     """Compare the solver part of two serialized states (the inputs differ by design)."""
-    from fmus.adapter import state_from_bytes
-
     import numpy as np
 
-    a, b = state_from_bytes(sl.save_state())["solver"], state_from_bytes(blob)["solver"]
+    from fmus.archive import unpack
+
+    a, b = unpack(sl.save_state())["solver"], unpack(blob)["solver"]
     return a.keys() == b.keys() and all(np.array_equal(a[k], b[k]) for k in a)
 
 
