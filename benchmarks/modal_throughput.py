@@ -2,13 +2,13 @@
 
 Writes benchmarks/results/modal_throughput.json. Not a test: figures only."""
 
-import json
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 
+from common import write_results
 from fmus.rao import parse_range, sweep
 from modal_core import ModalConfig, ModalSolver
 from slosh.scene import load_scene
@@ -42,10 +42,7 @@ def main():
             out[f"rao_lr1_{scheduler}_periods_run"] = sum(r["periods"] for r in rows)
             print(f"rao lr1, 26 frequencies x 2 branches (<= 100 periods, steady over 5), {scheduler}: "
                   f"{out[key]:.2f} s, {out[f'rao_lr1_{scheduler}_periods_run']} periods")
-    path = Path(__file__).parent / "results" / "modal_throughput.json"
-    path.parent.mkdir(exist_ok=True)
-    path.write_text(json.dumps(out, indent=2))
-    print(f"wrote {path}")
+    write_results("modal_throughput", out)
 
 
 if __name__ == "__main__":

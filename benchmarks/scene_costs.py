@@ -19,6 +19,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from common import write_results
 from slosh.scene import load_scene
 
 LR1 = ["sph.resolution=5", "sph.settle=0.0"]
@@ -136,10 +137,7 @@ def main(quick=False):
                                          "cached": fresh_process(code)["seconds"]}
     for k, v in out.items():
         print(f"{k}: {v}")
-    path = Path(__file__).parent / "results" / ("scene_costs_quick.json" if quick else "scene_costs.json")
-    path.parent.mkdir(exist_ok=True)
-    path.write_text(json.dumps(out, indent=2))
-    print(f"wrote {path}")
+    write_results("scene_costs", out, quick)
     return out
 
 

@@ -1,5 +1,7 @@
-"""Price and error of each knob that costs time (issue 5, item 1; partial:
-no FFT sums, the finest SPH resolution is h/dx = 20).
+"""Price and error of each knob that costs time (issue 5, item 1; the FFT
+sums of the modal system are in modal_sums.py). The finest SPH resolution is
+h/dx = 20, the finest that fits in an hour: h/dx = 40 has 4 times the
+particles and half the time step, ~8 x 10 min here.
 
 Case: lr1 sway at omega/omega_r = 0.9 (non-breaking), 6 s ramp, then
 `periods` forcing periods; error = RMS over the last two periods of the
@@ -24,10 +26,10 @@ from pathlib import Path
 
 import numpy as np
 
+from common import mm_dam_break, mm_front_error
 from slosh.scene import load_scene
 
 BASE = ["motion.sway.omega_ratio=0.9", "output.plots=false"]
-DATA = Path(__file__).parent.parent / "tests" / "data"
 
 
 def rel_rms(t, x, t_ref, ref, window):
@@ -80,24 +82,6 @@ def cosim_series(solver, comm, t_end, fmus, extra=()):
     t0 = time.perf_counter()
     r = cosimulate(scene, fmus)
     return r.time, r.signal(f"{solver}.eta_095"), time.perf_counter() - t0
-
-
-def dam_break(resolution):
-    from sph_core import SPHConfig, SPHSolver
-
-    a, g = 2.25 * 0.0254, 9.81
-    cfg = SPHConfig(length=8 * a, height=3 * a, depth=2 * a, breadth=0.1, nu_sph=0.0, resolution=resolution,
-                    block_width=a, block_height=2 * a)
-    t0 = time.perf_counter()
-    s = SPHSolver(cfg)
-    scale = np.sqrt(2 * g / a)
-    n = int(np.ceil(3.6 / scale / s.dt))
-    T, Z = [], []
-    for i in range(n):
-        s.advance(i * s.dt, s.dt, np.zeros(9))
-        T.append((i + 1) * s.dt * scale)
-        Z.append(s.S[0].max() / a)
-    return np.array(T), np.array(Z), time.perf_counter() - t0, s.nf
 
 
 def main(quick=False):
@@ -157,14 +141,11 @@ def main(quick=False):
         d1, d2 = abs(amp[5] - amp[10]), abs(amp[10] - amp[20])
         out["sph_observed_order_rms_amplitude"] = float(np.log2(d1 / d2)) if d2 > 0 else None
     # dam break
-    exp = np.loadtxt(DATA / "mm_data_2.dat")
-    exp = exp[exp[:, 0] < 3.5]
-    dams = {r: dam_break(r) for r in ((10, 20) if quick else (10, 20, 40, 80))}
+    dams = {r: mm_dam_break(r)[:4] for r in ((10, 20) if quick else (10, 20, 40, 80))}
     Tf, Zf, _, _ = dams[max(dams)]
     for r, (T_, Z, w, nf) in dams.items():
-        z = np.interp(exp[:, 0], T_, Z)
-        add("dam break", f"h/dx={r}", float(np.mean(np.abs(z - exp[:, 1]) / exp[:, 1])), w, particles=nf,
-            error_vs_finest=float(np.mean(np.abs(z - np.interp(exp[:, 0], Tf, Zf)) / np.interp(exp[:, 0], Tf, Zf))))
+        add("dam break", f"h/dx={r}", mm_front_error(T_, Z), w, particles=nf,
+            error_vs_finest=mm_front_error(T_, Z, (Tf, Zf)))
     res = Path(__file__).parent / "results"
     res.mkdir(exist_ok=True)
     name = "speed_accuracy_quick" if quick else "speed_accuracy"

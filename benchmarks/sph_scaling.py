@@ -6,14 +6,13 @@ particle count, fluid and ghosts). Writes benchmarks/results/sph_scaling.json.
 Figures only.
     python benchmarks/sph_scaling.py [--quick]"""
 
-import json
 import sys
 import time
-from pathlib import Path
 
 import numba
 import numpy as np
 
+from common import write_results
 from sph_core import SPHConfig, SPHSolver
 
 
@@ -60,10 +59,7 @@ def main(quick=False):
     for key in ("seconds_per_step_2_threads", "seconds_per_step_1_thread"):
         out[f"loglog_slope_{key}"] = float(np.polyfit(np.log(n), np.log([r[key] for r in out["runs"]]), 1)[0])
     print({k: v for k, v in out.items() if k.startswith("loglog")})
-    path = Path(__file__).parent / "results" / ("sph_scaling_quick.json" if quick else "sph_scaling.json")
-    path.parent.mkdir(exist_ok=True)
-    path.write_text(json.dumps(out, indent=2))
-    print(f"wrote {path}")
+    write_results("sph_scaling", out, quick)
 
 
 if __name__ == "__main__":

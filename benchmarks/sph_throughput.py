@@ -5,14 +5,13 @@ plus the wall time of one lr1 period at h/dx = 10 and 20.
 Writes benchmarks/results/sph_throughput.json. Not a test: figures only.
     python benchmarks/sph_throughput.py [--quick]"""
 
-import json
 import sys
 import time
-from pathlib import Path
 
 import numba
 import numpy as np
 
+from common import write_results
 from slosh.scene import load_scene
 from sph_core import SPHConfig, SPHSolver
 
@@ -67,10 +66,7 @@ def main():
         r = lr1_period(res)
         out["lr1_period"].append(r)
         print(f"one lr1 period ({r['period_s']:.2f} s) at h/dx={res}: {r['wall_s']:.1f} s wall")
-    path = Path(__file__).parent / "results" / "sph_throughput.json"
-    path.parent.mkdir(exist_ok=True)
-    path.write_text(json.dumps(out, indent=2))
-    print(f"wrote {path}")
+    write_results("sph_throughput", out, quick)
 
 
 if __name__ == "__main__":

@@ -11,13 +11,13 @@
 
 Writes benchmarks/results/sph_validation.json. Not a test: figures only."""
 
-import json
 import sys
 import time
 from pathlib import Path
 
 import numpy as np
 
+from common import write_results
 from sph_core import SPHConfig, SPHFailure, SPHSolver
 
 G = 9.81
@@ -93,10 +93,7 @@ def main():
             print(r)
     out["lobovsky"] = lobovsky()
     print(out["lobovsky"])
-    path = Path(__file__).parent / "results" / "sph_validation.json"
-    path.parent.mkdir(exist_ok=True)
-    path.write_text(json.dumps(out, indent=2))
-    print(f"wrote {path}")
+    write_results("sph_validation", out)
 
 
 if __name__ == "__main__":

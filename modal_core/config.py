@@ -9,7 +9,8 @@ class ModalConfig:
     [m^2/s] (Keulegan damping); density rho [kg/m^3] (loads only); N modes;
     solver step dt [s] (0: automatic, see ModalCoefficients.auto_step);
     roll axis (x0, y0) [m] for the moment; steepness limit of the validity
-    monitor (max |d eta/dx|)."""
+    monitor (max |d eta/dx|); quadratic sums "direct" (O(N^2)), "fft"
+    (O(N log N)) or "auto" (the faster for N, rhs.FFT_FROM)."""
 
     length: float
     breadth: float
@@ -21,3 +22,4 @@ class ModalConfig:
     axis: tuple = (0.0, 0.0)
     steepness_limit: float = 1.0
     g: float = 9.81
+    sums: str = "auto"

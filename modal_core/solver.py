@@ -13,7 +13,7 @@ from motion import Motion, body_force_at_axis
 from modal_core.coefficients import ModalCoefficients
 from modal_core.config import ModalConfig
 from modal_core.observe import Validity, elevation, liquid_loads, validity_code
-from modal_core.rhs import advance_held, rhs
+from modal_core.rhs import advance_held, rhs, sums_work
 
 
 class ModalSolver:
@@ -27,6 +27,7 @@ class ModalSolver:
         self.t = 0.0
         self.dt_solver = self.coefs.step()
         self._scratch = np.zeros((6, 2 * n))
+        self._fw = sums_work(n, config.sums)
         self.F = (0.0, -config.g)
 
     @property
@@ -47,7 +48,7 @@ class ModalSolver:
         nsub = max(1, int(np.ceil(dt / self.dt_solver - 1e-9)))
         c = self.coefs
         advance_held(self.y, dt, nsub, F1, F2, self.config.depth, c.mk, c.M,
-                     c.inv_inertia, c.beta, self._scratch)
+                     c.inv_inertia, c.beta, self._scratch, self._fw)
         self.t = t + dt
         self.F = (F1, F2)
 
@@ -87,12 +88,12 @@ def solve_reference(config: ModalConfig, motion: Motion, t_eval, rtol=1e-10, ato
     """Integrate the modal ODEs with DOP853 and the exact forcing; return y(t_eval), shape (len, 2N)."""
     c = ModalCoefficients(config)
     n = config.modes
-    work = np.zeros(2 * n)
+    work, fw = np.zeros(2 * n), sums_work(n, config.sums)
 
     def f(t, y):
         F1, F2 = body_force_at_axis(motion(t), config.g)
         out = np.empty_like(y)
-        rhs(y, F1, F2, config.depth, c.mk, c.M, c.inv_inertia, c.beta, out, work)
+        rhs(y, F1, F2, config.depth, c.mk, c.M, c.inv_inertia, c.beta, out, work, fw)
         return out
 
     t_eval = np.asarray(t_eval, dtype=float)

@@ -14,13 +14,13 @@ from motion.config import MotionConfig, sway_at
 from modal_core.coefficients import ModalCoefficients
 from modal_core.config import ModalConfig
 from modal_core.observe import NOT_FINITE, VALID, validity_code
-from modal_core.rhs import rk4_step
+from modal_core.rhs import rk4_step, sums_work
 
 
 @nb.njit(cache=True, nogil=True)
 def integrate_forced(y, t0, dt, nsteps, record_from, steps_per_check, params, breaks, mcoefs, g,
                      xprobe, h, length, k, mk, M, inv_inertia, beta, steepness_limit,
-                     scratch, extremes):
+                     scratch, fw, extremes):
     """RK4 from t0 over nsteps of dt with the exact forcing of the motion
     (params, breaks, mcoefs); extremes[p] = (max, min) of eta(xprobe[p]) over
     steps >= record_from. Returns the worst validity code met."""
@@ -38,7 +38,7 @@ def integrate_forced(y, t0, dt, nsteps, record_from, steps_per_check, params, br
         F1b, F2b = translational_force(kin, g)
         kinematics(t + dt, params, breaks, mcoefs, kin)
         F1c, F2c = translational_force(kin, g)
-        rk4_step(y, dt, F1a, F2a, F1b, F2b, F1c, F2c, h, mk, M, inv_inertia, beta, scratch)
+        rk4_step(y, dt, F1a, F2a, F1b, F2b, F1c, F2c, h, mk, M, inv_inertia, beta, scratch, fw)
         F1a, F2a = F1c, F2c
         if s + 1 >= record_from:
             for p in range(xprobe.size):
@@ -71,6 +71,7 @@ class ModalPeriods:
         self.xprobe = np.asarray(probes_x, dtype=float)
         self.y = np.zeros(2 * config.modes) if y0 is None else np.array(y0["y"], dtype=float)
         self.scratch = np.zeros((6, 2 * config.modes))
+        self.fw = sums_work(config.modes, config.sums)
         self.t = 0.0
 
     def period(self):
@@ -78,7 +79,7 @@ class ModalPeriods:
         ext = np.zeros((self.xprobe.size, 2))
         code = integrate_forced(self.y, self.t, self.T / self.n, self.n, 0, self.n, self.params, self.breaks,
                                 self.mcoefs, c.g, self.xprobe, c.depth, c.length, k.k, k.mk, k.M,
-                                k.inv_inertia, k.beta, c.steepness_limit, self.scratch, ext)
+                                k.inv_inertia, k.beta, c.steepness_limit, self.scratch, self.fw, ext)
         self.t += self.T
         return ext, int(code)
 

@@ -17,6 +17,7 @@ import numpy as np
 G = 9.81  # m/s^2, DESIGN section 1
 SOLVERS = ("modal", "sph")
 COUPLINGS = ("gauss-seidel", "jacobi")
+SUMS = ("auto", "direct", "fft")  # quadratic sums of the modal system (modal_core.rhs.sums_work)
 BUILTIN = ("lr1", "lr2", "general2d", "insean", "still")
 _REQ = object()
 
@@ -154,6 +155,7 @@ class ModalSpec:
     modes: int = 32
     dt: float = 0.0               # 0: automatic (0.25/omega_N)
     steepness_limit: float = 1.0  # max |d eta/dx| before the run is flagged invalid
+    sums: str = "auto"            # quadratic sums: "direct", "fft" or "auto" (modal_core.rhs)
 
 
 @dataclass(frozen=True)
@@ -253,7 +255,7 @@ class Scene:
         return ModalConfig(length=self.tank.length, breadth=self.tank.breadth, depth=self.fluid.depth,
                            viscosity=self.fluid.viscosity, density=self.fluid.density,
                            modes=self.modal.modes, dt=self.modal.dt, axis=self.motion.axis,
-                           steepness_limit=self.modal.steepness_limit)
+                           steepness_limit=self.modal.steepness_limit, sums=self.modal.sums)
 
 
 def motion_config(spec: MotionSpec, base_dir="."):
@@ -357,8 +359,11 @@ def motion_from_dict(d, omega_r: float, default_axis) -> MotionSpec:
 
 def modal_from_dict(d) -> ModalSpec:
     md = d if isinstance(d, _Section) else _Section(d, "modal")
+    sums = md.text("sums", "auto")
+    if sums not in SUMS:
+        raise SceneError("modal.sums", f"must be one of {list(SUMS)}, got {sums!r}")
     modal = ModalSpec(md.integer("modes", 32, lo=1, hi=512), md.num("dt", 0.0, lo=0.0, lo_open=False),
-                      md.num("steepness_limit", 1.0, lo=0.0))
+                      md.num("steepness_limit", 1.0, lo=0.0), sums)
     md.finish()
     return modal
 

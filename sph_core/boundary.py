@@ -29,7 +29,6 @@ Lobovsky dam break pushed a particle through the end wall at its impact.
     diffusion as the ghost's renormalized gradient, grad rho = grad p/c0^2)."""
 
 import numba as nb
-import numpy as np
 
 from sph_core.eos import density
 
@@ -39,78 +38,67 @@ MLS_CONDITION = 1e-3  # det(A)/(A00 A11 A22) below this: fall back to Shepard
 
 
 @nb.njit(cache=True, inline="always")
-def _det3(a):
-    return (a[0, 0] * (a[1, 1] * a[2, 2] - a[1, 2] * a[2, 1])
-            - a[0, 1] * (a[1, 0] * a[2, 2] - a[1, 2] * a[2, 0])
-            + a[0, 2] * (a[1, 0] * a[2, 1] - a[1, 1] * a[2, 0]))
+def _det3(a00, a01, a02, a11, a12, a22):
+    """Determinant of the symmetric 3x3 matrix [[a00, a01, a02], [., a11, a12], [., ., a22]]."""
+    return a00 * (a11 * a22 - a12 * a12) - a01 * (a01 * a22 - a12 * a02) + a02 * (a01 * a12 - a11 * a02)
 
 
 @nb.njit(cache=True, inline="always")
-def _solve3(a, b, det):
-    """Solve the 3x3 system a x = b (det = det a) by Cramer's rule."""
-    x0 = (b[0] * (a[1, 1] * a[2, 2] - a[1, 2] * a[2, 1])
-          - a[0, 1] * (b[1] * a[2, 2] - a[1, 2] * b[2])
-          + a[0, 2] * (b[1] * a[2, 1] - a[1, 1] * b[2])) / det
-    x1 = (a[0, 0] * (b[1] * a[2, 2] - a[1, 2] * b[2])
-          - b[0] * (a[1, 0] * a[2, 2] - a[1, 2] * a[2, 0])
-          + a[0, 2] * (a[1, 0] * b[2] - b[1] * a[2, 0])) / det
-    x2 = (a[0, 0] * (a[1, 1] * b[2] - b[1] * a[2, 1])
-          - a[0, 1] * (a[1, 0] * b[2] - b[1] * a[2, 0])
-          + b[0] * (a[1, 0] * a[2, 1] - a[1, 1] * a[2, 0])) / det
+def _solve3(a00, a01, a02, a11, a12, a22, b0, b1, b2, det):
+    """Solve the symmetric 3x3 system a x = b (det = det a) by Cramer's rule."""
+    x0 = (b0 * (a11 * a22 - a12 * a12) - a01 * (b1 * a22 - a12 * b2) + a02 * (b1 * a12 - a11 * b2)) / det
+    x1 = (a00 * (b1 * a22 - a12 * b2) - b0 * (a01 * a22 - a12 * a02) + a02 * (a01 * b2 - b1 * a02)) / det
+    x2 = (a00 * (a11 * b2 - b1 * a12) - a01 * (a01 * b2 - b1 * a02) + b0 * (a01 * a12 - a11 * a02)) / det
     return x0, x1, x2
 
 
 @nb.njit(cache=True, parallel=True)
-def update_ghosts(nf, mx, my, flip_x, flip_y, kappa, start, nbr, wij, X, Y, U, V, R, P, VOL,
+def update_ghosts(nf, mx, my, flip_x, flip_y, kappa, start, end, nbr, wij, X, Y, U, V, R, P, VOL,
                   GX, GY, fxw, fyw, rho0, c0, PW):
     """Set R, P, U, V, GX, GY (grad rho) and PW (pressure weight) of the ghosts
     (indices nf + k) from their mirror points; kappa is the kernel mass inside the tank at each mirror point,
-    (fxw, fyw) the body force at the wall point."""
+    (fxw, fyw) the body force at the wall point. MLS moments in scalars: no
+    allocation per ghost."""
     ng = mx.size
     for k in nb.prange(ng):
-        a = np.zeros((3, 3))
-        bp = np.zeros(3)
-        bu = np.zeros(3)
-        bv = np.zeros(3)
-        for m in range(start[k], start[k + 1]):
+        a00 = a01 = a02 = a11 = a12 = a22 = 0.0
+        bp0 = bp1 = bp2 = bu0 = bu1 = bu2 = bv0 = bv1 = bv2 = 0.0
+        for m in range(start[k], end[k]):
             j = nbr[m]
             wv = wij[m] * VOL[j]
             dx = X[j] - mx[k]
             dy = Y[j] - my[k]
-            a[0, 0] += wv
-            a[0, 1] += wv * dx
-            a[0, 2] += wv * dy
-            a[1, 1] += wv * dx * dx
-            a[1, 2] += wv * dx * dy
-            a[2, 2] += wv * dy * dy
-            bp[0] += wv * P[j]
-            bp[1] += wv * P[j] * dx
-            bp[2] += wv * P[j] * dy
-            bu[0] += wv * U[j]
-            bu[1] += wv * U[j] * dx
-            bu[2] += wv * U[j] * dy
-            bv[0] += wv * V[j]
-            bv[1] += wv * V[j] * dx
-            bv[2] += wv * V[j] * dy
-        a[1, 0] = a[0, 1]
-        a[2, 0] = a[0, 2]
-        a[2, 1] = a[1, 2]
+            a00 += wv
+            a01 += wv * dx
+            a02 += wv * dy
+            a11 += wv * dx * dx
+            a12 += wv * dx * dy
+            a22 += wv * dy * dy
+            bp0 += wv * P[j]
+            bp1 += wv * P[j] * dx
+            bp2 += wv * P[j] * dy
+            bu0 += wv * U[j]
+            bu1 += wv * U[j] * dx
+            bu2 += wv * U[j] * dy
+            bv0 += wv * V[j]
+            bv1 += wv * V[j] * dx
+            bv2 += wv * V[j] * dy
         pm = 0.0
         dpx = 0.0
         dpy = 0.0
         um = 0.0
         vm = 0.0
-        fraction = min(1.0, a[0, 0] / kappa[k])
+        fraction = min(1.0, a00 / kappa[k])
         if fraction > DRY:
-            det = _det3(a)
-            if det > MLS_CONDITION * a[0, 0] * a[1, 1] * a[2, 2]:
-                pm, dpx, dpy = _solve3(a, bp, det)
-                um, _, _ = _solve3(a, bu, det)
-                vm, _, _ = _solve3(a, bv, det)
+            det = _det3(a00, a01, a02, a11, a12, a22)
+            if det > MLS_CONDITION * a00 * a11 * a22:
+                pm, dpx, dpy = _solve3(a00, a01, a02, a11, a12, a22, bp0, bp1, bp2, det)
+                um, _, _ = _solve3(a00, a01, a02, a11, a12, a22, bu0, bu1, bu2, det)
+                vm, _, _ = _solve3(a00, a01, a02, a11, a12, a22, bv0, bv1, bv2, det)
             else:
-                pm = bp[0] / a[0, 0]
-                um = bu[0] / a[0, 0]
-                vm = bv[0] / a[0, 0]
+                pm = bp0 / a00
+                um = bu0 / a00
+                vm = bv0 / a00
         i = nf + k
         PW[i] = min(1.0, max(0.0, (fraction - WET_FROM) / (WET_FULL - WET_FROM))) if flip_x[k] else 1.0
         fx = fxw[k]

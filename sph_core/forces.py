@@ -16,7 +16,7 @@ from sph_core.viscosity import pi_ij
 
 
 @nb.njit(cache=True, parallel=True)
-def fluid_rhs(nf, start, nbr, gx, gy, X, Y, U, V, R, P, VOL, GX, GY, FX, FY,
+def fluid_rhs(nf, start, end, nbr, gx, gy, X, Y, U, V, R, P, VOL, GX, GY, FX, FY,
               delta, eps, c0, alpha, rho0, drho, du, dv, PW):
     """Fill drho, du, dv of the fluid particles i < nf; FX, FY is the body force;
     PW weights the pair pressure of each neighbour (1 for fluid, the wetness of
@@ -31,7 +31,7 @@ def fluid_rhs(nf, start, nbr, gx, gy, X, Y, U, V, R, P, VOL, GX, GY, FX, FY,
         py = 0.0
         qx = 0.0
         qy = 0.0
-        for k in range(start[i], start[i + 1]):
+        for k in range(start[i], end[i]):
             j = nbr[k]
             if j == i:
                 continue

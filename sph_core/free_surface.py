@@ -15,7 +15,7 @@ LAMBDA_INTERIOR = 0.75
 
 
 @nb.njit(cache=True, parallel=True)
-def detect_free_surface(nf, start, nbr, gx, gy, X, Y, VOL, LAM, L11, L12, L21, L22, eps, flag):
+def detect_free_surface(nf, start, end, nbr, gx, gy, X, Y, VOL, LAM, L11, L12, L21, L22, eps, flag):
     for i in nb.prange(nf):
         if LAM[i] <= LAMBDA_SURFACE:
             flag[i] = True
@@ -25,7 +25,7 @@ def detect_free_surface(nf, start, nbr, gx, gy, X, Y, VOL, LAM, L11, L12, L21, L
             continue
         sx = 0.0
         sy = 0.0
-        for k in range(start[i], start[i + 1]):
+        for k in range(start[i], end[i]):
             sx += gx[k] * VOL[nbr[k]]
             sy += gy[k] * VOL[nbr[k]]
         nx = -(L11[i] * sx + L12[i] * sy)
@@ -39,7 +39,7 @@ def detect_free_surface(nf, start, nbr, gx, gy, X, Y, VOL, LAM, L11, L12, L21, L
         tx = X[i] + eps * nx
         ty = Y[i] + eps * ny
         surface = True
-        for k in range(start[i], start[i + 1]):
+        for k in range(start[i], end[i]):
             j = nbr[k]
             if j == i:
                 continue

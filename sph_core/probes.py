@@ -61,15 +61,15 @@ def probe_samples(x_probes, L, H, dx, eps):
 
 
 @nb.njit(cache=True)
-def probe_elevations(start, wij, nbr, VOL, kappa, n_per_probe, dy, depth, out):
-    """eta of each probe from the Shepard sums at its samples (CSR list over fluid)."""
+def probe_elevations(start, end, wij, nbr, VOL, kappa, n_per_probe, dy, depth, out):
+    """eta of each probe from the Shepard sums at its samples (list over the fluid)."""
     for p in range(out.size):
         prev = 1.0
         eta = -depth
         for s in range(n_per_probe):
             q = p * n_per_probe + s
             frac = 0.0
-            for k in range(start[q], start[q + 1]):
+            for k in range(start[q], end[q]):
                 frac += wij[k] * VOL[nbr[k]]
             frac = frac / kappa[q] if kappa[q] > 0.0 else 0.0
             if frac < 0.5:

@@ -14,7 +14,7 @@ SINGULAR = 0.05  # |det M| below this: no renormalization (isolated particles, s
 
 
 @nb.njit(cache=True, parallel=True)
-def renormalize(nf, start, nbr, gx, gy, X, Y, R, VOL, GX, GY, LAM, L11, L12, L21, L22):
+def renormalize(nf, start, end, nbr, gx, gy, X, Y, R, VOL, GX, GY, LAM, L11, L12, L21, L22):
     """Fill GX, GY (<grad rho>) and LAM (lambda) for the fluid particles i < nf,
     and keep L_i (L11.. L22) for the free-surface normal."""
     for i in nb.prange(nf):
@@ -24,7 +24,7 @@ def renormalize(nf, start, nbr, gx, gy, X, Y, R, VOL, GX, GY, LAM, L11, L12, L21
         m22 = 0.0
         sx = 0.0
         sy = 0.0
-        for k in range(start[i], start[i + 1]):
+        for k in range(start[i], end[i]):
             j = nbr[k]
             rx = X[j] - X[i]
             ry = Y[j] - Y[i]

@@ -57,11 +57,11 @@ def _check_state(s, L, H):
 
 
 @nb.njit(cache=True)
-def shepard(start, nbr, wij, field, VOL, out):
+def shepard(start, end, nbr, wij, field, VOL, out):
     for q in range(out.size):
         num = 0.0
         den = 0.0
-        for k in range(start[q], start[q + 1]):
+        for k in range(start[q], end[q]):
             wv = wij[k] * VOL[nbr[k]]
             num += field[nbr[k]] * wv
             den += wv
@@ -92,8 +92,10 @@ class SPHSolver:
         self._zeros_g = np.zeros(ng)
         self.LAM, self.L11, self.L12, self.L21, self.L22 = (np.zeros(nf) for _ in range(5))
         pad = (lat.n_layers + 1) * lat.dx_y
-        self.grid = CellGrid(-pad, -pad, cfg.length + pad, cfg.height + pad, cfg.eps, n)
-        self.nl_fluid = NeighbourList(nf, cfg.eps)
+        box = (-pad, -pad, cfg.length + pad, cfg.height + pad, cfg.eps)
+        self.grid = CellGrid(*box, nf)                                  # fluid: sorted at every stage
+        self.wall_grid = CellGrid(*box, ng).bin(gx, gy, offset=nf)     # ghosts: fixed in the tank frame
+        self.nl_fluid = NeighbourList(nf, cfg.eps, gradients=True)
         self.nl_mirror = NeighbourList(ng, cfg.eps)
         self.probes_x = np.asarray(probes_x, dtype=float)
         self.qx, self.qy, self.kappa, self.n_per_probe = probe_samples(
@@ -138,13 +140,13 @@ class SPHSolver:
         """Stages (1)-(4): fluid EOS, cells, ghosts, renormalization at state s."""
         c, nf = self.cfg, self.nf
         _load_fluid(s, self.mass, nf, c.density, self.c0, self.X, self.Y, self.U, self.V, self.R, self.P, self.VOL)
-        self.grid.bin(self.X, self.Y)
-        m = self.nl_mirror.build(self.grid, self.mx, self.my, self.X, self.Y, nf)
-        update_ghosts(nf, self.mx, self.my, self.flip_x, self.flip_y, self.kappa_mirror, m.start, m.nbr, m.w, self.X, self.Y,
+        self.grid.bin(s[0], s[1])
+        m = self.nl_mirror.build(self.mx, self.my, self.X, self.Y, self.grid)
+        update_ghosts(nf, self.mx, self.my, self.flip_x, self.flip_y, self.kappa_mirror, m.start, m.end, m.nbr, m.w, self.X, self.Y,
                       self.U, self.V, self.R, self.P, self.VOL, self.GX, self.GY, self.FXW, self.FYW,
                       c.density, self.c0, self.PW)
-        f = self.nl_fluid.build(self.grid, self.X[:nf], self.Y[:nf], self.X, self.Y, nf + self.ng)
-        renormalize(nf, f.start, f.nbr, f.gx, f.gy, self.X, self.Y, self.R, self.VOL, self.GX, self.GY,
+        f = self.nl_fluid.build(self.X[:nf], self.Y[:nf], self.X, self.Y, self.grid, self.wall_grid)
+        renormalize(nf, f.start, f.end, f.nbr, f.gx, f.gy, self.X, self.Y, self.R, self.VOL, self.GX, self.GY,
                     self.LAM, self.L11, self.L12, self.L21, self.L22)
         self.pairs += m.pairs + 2 * f.pairs
 
@@ -154,7 +156,7 @@ class SPHSolver:
         self._prepare(s)
         body_force(self.kin, s[0], s[1], s[2], s[3], c.axis[0], c.axis[1], c.g, c.with_roll, self.FX, self.FY)
         f = self.nl_fluid
-        fluid_rhs(nf, f.start, f.nbr, f.gx, f.gy, self.X, self.Y, self.U, self.V, self.R, self.P, self.VOL,
+        fluid_rhs(nf, f.start, f.end, f.nbr, f.gx, f.gy, self.X, self.Y, self.U, self.V, self.R, self.P, self.VOL,
                   self.GX, self.GY, self.FX, self.FY, c.delta, c.eps, self.c0, c.alpha, c.density,
                   d[4], d[2], d[3], self.PW)
         add_wall_guard(nf, s[0], s[1], c.length, c.height, self.lattice.dx_y, self.c0, d[2], d[3])
@@ -209,9 +211,9 @@ class SPHSolver:
     def elevations(self) -> np.ndarray:
         """eta [m] at the probes given at construction."""
         self._observe()
-        q = self.nl_probe.build(self.grid, self.qx, self.qy, self.X, self.Y, self.nf)
+        q = self.nl_probe.build(self.qx, self.qy, self.X, self.Y, self.grid)
         out = np.zeros(self.probes_x.size)
-        probe_elevations(q.start, q.w, q.nbr, self.VOL, self.kappa, self.n_per_probe,
+        probe_elevations(q.start, q.end, q.w, q.nbr, self.VOL, self.kappa, self.n_per_probe,
                          self.lattice.dx_y / 4.0, self.cfg.depth, out)
         return out
 
@@ -220,9 +222,9 @@ class SPHSolver:
         particles' pressures, sum p_j W V_j / sum W V_j (0 where no fluid is near)."""
         px, py = np.atleast_1d(np.asarray(px, float)), np.atleast_1d(np.asarray(py, float))
         self._observe()
-        q = NeighbourList(px.size, self.cfg.eps, per_point=64).build(self.grid, px, py, self.X, self.Y, self.nf)
+        q = NeighbourList(px.size, self.cfg.eps).build(px, py, self.X, self.Y, self.grid)
         out = np.zeros(px.size)
-        shepard(q.start, q.nbr, q.w, self.P, self.VOL, out)
+        shepard(q.start, q.end, q.nbr, q.w, self.P, self.VOL, out)
         return out
 
     def loads(self):
@@ -238,7 +240,7 @@ class SPHSolver:
         self._observe()
         f = self.nl_fluid
         flag = np.zeros(self.nf, dtype=np.bool_)
-        detect_free_surface(self.nf, f.start, f.nbr, f.gx, f.gy, self.X, self.Y, self.VOL, self.LAM,
+        detect_free_surface(self.nf, f.start, f.end, f.nbr, f.gx, f.gy, self.X, self.Y, self.VOL, self.LAM,
                             self.L11, self.L12, self.L21, self.L22, self.cfg.eps, flag)
         return flag
 

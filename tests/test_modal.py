@@ -224,7 +224,7 @@ def test_rk4_converges_to_the_reference_at_fourth_order():
         ext = np.zeros((1, 2))
         sw.integrate_forced(y, 0.0, T / spp, 5 * spp, 0, spp, params, breaks, mcoefs, G, np.zeros(1),
                             c.depth, c.length, cc.k, cc.mk, cc.M, cc.inv_inertia, cc.beta, 1.0,
-                            np.zeros((6, 32)), ext)
+                            np.zeros((6, 32)), sw.sums_work(16, "direct"), ext)
         errs.append(np.abs(y - ref).max())
     order = np.log2(errs[0] / errs[1])
     report("rk4 order", err_40=errs[0], err_80=errs[1], order=order)
@@ -244,3 +244,27 @@ def test_validity_monitor_flags_dry_bed_and_steepness():
     assert ModalSolver(cfg, y).validity().ok
     y[3] = np.nan
     assert "not finite" in ModalSolver(cfg, y).validity().reason
+
+
+@pytest.mark.parametrize("modes", [1, 2, 5, 32, 129])
+def test_fft_sums_equal_the_direct_sums(modes):
+    """The pseudo-spectral sums are exact for Q > 3N (no aliasing onto modes
+    1..N): equal to the direct O(N^2) sums to round-off (1e-13 of their size)."""
+    from modal_core.rhs import quadratic_sums, quadratic_sums_fft, sums_work
+
+    rng = np.random.default_rng(modes)
+    H, U = rng.normal(size=modes), rng.normal(size=modes)
+    direct, fft = (np.zeros(modes), np.zeros(modes)), (np.zeros(modes), np.zeros(modes))
+    quadratic_sums(H, U, *direct)
+    quadratic_sums_fft(H, U, *fft, sums_work(modes, "fft"))
+    scale = np.abs(H).max() * np.abs(U).max() * modes
+    for d, f in zip(direct, fft):
+        assert np.abs(d - f).max() < 1e-13 * scale
+
+
+def test_auto_sums_switch_to_fft_for_many_modes():
+    from modal_core.rhs import FFT_FROM, sums_work
+
+    assert sums_work(FFT_FROM - 1).shape[1] == 0 and sums_work(FFT_FROM).shape[1] > 3 * FFT_FROM
+    assert sums_work(8, "fft").shape[1] == 32 and sums_work(FFT_FROM, "direct").shape[1] == 0
+

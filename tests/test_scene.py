@@ -57,6 +57,7 @@ BAD = [
     (["modal.dt=-0.001"], "modal.dt", "[0, inf)"),
     (["modal.steepness_limit=0"], "modal.steepness_limit", "(0, inf)"),
     (["modal.modes=1000"], "modal.modes", "[1, 512]"),
+    (["modal.sums='spectral'"], "modal.sums", "direct"),
     (["run.t_end=0"], "run.t_end", "(0, inf)"),
     (["run.comm_step=0"], "run.comm_step", "(0, run.t_end"),
     (["run.coupling='parallel'"], "run.coupling", "gauss-seidel"),

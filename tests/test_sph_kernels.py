@@ -34,11 +34,10 @@ def block_with_linear_density(n=24, dx=0.01, grad=(3.0, -7.0), rho0=1000.0):
 
 def neighbour_sums(x, y, rho, vol, eps):
     n = x.size
-    grid = CellGrid(-0.1, -0.1, 0.4, 0.4, eps, n)
-    grid.bin(x, y)
-    nl = NeighbourList(n, eps).build(grid, x, y, x, y, n)
+    grid = CellGrid(-0.1, -0.1, 0.4, 0.4, eps, n).bin(x, y)
+    nl = NeighbourList(n, eps, gradients=True).build(x, y, x, y, grid)
     out = {k: np.zeros(n) for k in ("GX", "GY", "LAM", "L11", "L12", "L21", "L22")}
-    renormalize(n, nl.start, nl.nbr, nl.gx, nl.gy, x, y, rho, vol, out["GX"], out["GY"], out["LAM"],
+    renormalize(n, nl.start, nl.end, nl.nbr, nl.gx, nl.gy, x, y, rho, vol, out["GX"], out["GY"], out["LAM"],
                 out["L11"], out["L12"], out["L21"], out["L22"])
     return nl, out
 
@@ -65,14 +64,14 @@ def test_density_diffusion_vanishes_for_a_linear_density():
     n = x.size
     z = np.zeros(n)
     drho, du, dv = np.zeros(n), np.zeros(n), np.zeros(n)
-    fluid_rhs(n, nl.start, nl.nbr, nl.gx, nl.gy, x, y, z, z, rho, c0**2 * (rho - 1000), vol, o["GX"], o["GY"],
+    fluid_rhs(n, nl.start, nl.end, nl.nbr, nl.gx, nl.gy, x, y, z, z, rho, c0**2 * (rho - 1000), vol, o["GX"], o["GY"],
               z, z, 0.1, eps, c0, 0.0, 1000.0, drho, du, dv, np.ones(n))
     scale = 0.1 * eps * c0 * np.hypot(3.0, 7.0) / eps
     assert np.abs(drho).max() < 1e-9 * scale
     # and it is not zero for a density bump: the term really diffuses
     bump = rho + 5.0 * np.exp(-((x - 0.12) ** 2 + (y - 0.12) ** 2) / 0.02**2)
     nl, o = neighbour_sums(x, y, bump, vol, eps)
-    fluid_rhs(n, nl.start, nl.nbr, nl.gx, nl.gy, x, y, z, z, bump, c0**2 * (bump - 1000), vol, o["GX"], o["GY"],
+    fluid_rhs(n, nl.start, nl.end, nl.nbr, nl.gx, nl.gy, x, y, z, z, bump, c0**2 * (bump - 1000), vol, o["GX"], o["GY"],
               z, z, 0.1, eps, c0, 0.0, 1000.0, drho, du, dv, np.ones(n))
     assert drho[np.argmax(bump)] < -1.0
 
