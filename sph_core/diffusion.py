@@ -7,8 +7,8 @@ import numba as nb
 
 
 @nb.njit(cache=True, inline="always")
-def psi_dot_grad(drho, rx, ry, r2, sgx, sgy, wx, wy):
+def psi_dot_grad(drho, rx, ry, inv_r2, sgx, sgy, wx, wy):
     """psi_ij . (grad_i W_ij V_j) for drho = rho_j - rho_i, r_ji = (rx, ry),
-    (sgx, sgy) = <grad rho>_i + <grad rho>_j, (wx, wy) = grad_i W_ij V_j."""
-    c = 2.0 * drho / r2
+    inv_r2 = 1/|r_ji|^2, (sgx, sgy) = <grad rho>_i + <grad rho>_j, (wx, wy) = grad_i W_ij V_j."""
+    c = 2.0 * drho * inv_r2
     return (c * rx - sgx) * wx + (c * ry - sgy) * wy

@@ -38,12 +38,13 @@ def fluid_rhs(nf, start, end, nbr, gx, gy, X, Y, U, V, R, P, VOL, GX, GY, FX, FY
             rx = X[j] - X[i]
             ry = Y[j] - Y[i]
             r2 = rx * rx + ry * ry
+            inv_r2 = 1.0 / r2
             wx = gx[k] * VOL[j]
             wy = gy[k] * VOL[j]
             ux = U[j] - U[i]
             uy = V[j] - V[i]
             div += ux * wx + uy * wy
-            dif += psi_dot_grad(R[j] - R[i], rx, ry, r2, GX[i] + GX[j], GY[i] + GY[j], wx, wy)
+            dif += psi_dot_grad(R[j] - R[i], rx, ry, inv_r2, GX[i] + GX[j], GY[i] + GY[j], wx, wy)
             pw = PW[j]
             if pw < 1.0:  # a ghost that i approaches resists with up to its full pressure
                 approach = -(ux * rx + uy * ry) / (np.sqrt(r2) * 0.01 * c0)
@@ -51,7 +52,7 @@ def fluid_rhs(nf, start, end, nbr, gx, gy, X, Y, U, V, R, P, VOL, GX, GY, FX, FY
             pij = (P[i] + P[j]) * pw
             px += pij * wx
             py += pij * wy
-            vis = pi_ij(ux, uy, rx, ry, r2)
+            vis = pi_ij(ux, uy, rx, ry, inv_r2)
             qx += vis * wx
             qy += vis * wy
         drho[i] = -R[i] * div + kd * dif

@@ -1,6 +1,7 @@
 """Wendland C2 kernel in 2D with support radius 2 eps:
 W(r) = 7/(4 pi eps^2) (1 - q/2)^4 (2 q + 1), q = r/eps  (Wendland 1995);
-dW/dr = 7/(4 pi eps^3) (-5 q) (1 - q/2)^3."""
+dW/dr = 7/(4 pi eps^3) (-5 q) (1 - q/2)^3, so (dW/dr)/r = -35/(4 pi eps^4) (1 - q/2)^3,
+finite at r = 0 (the gradient (dW/dr) r_vec/r without a division)."""
 
 import math
 
@@ -23,3 +24,12 @@ def dw_dr(r, eps):
         return 0.0
     a = 1.0 - 0.5 * q
     return -35.0 / (4.0 * math.pi * eps * eps * eps) * q * a * a * a
+
+
+@nb.njit(cache=True, inline="always")
+def dw_dr_over_r(r, eps):
+    q = r / eps
+    if q >= 2.0:
+        return 0.0
+    a = 1.0 - 0.5 * q
+    return -35.0 / (4.0 * math.pi * eps * eps * eps * eps) * a * a * a

@@ -18,7 +18,7 @@ its counting pass, a quarter of the list's time (benchmarks/pysph_compare.py).""
 import numba as nb
 import numpy as np
 
-from sph_core.kernel import dw_dr, w
+from sph_core.kernel import dw_dr_over_r, w
 
 
 @nb.njit(cache=True)
@@ -72,15 +72,12 @@ def _fill_in(qx, qy, x, y, eps, r2max, ax, bx, ay, by, ncx, cell_start, order, k
             if r2 < r2max:
                 nbr[k] = j
                 r = np.sqrt(r2)
-                if not gradients:
-                    wij[k] = w(r, eps)
-                elif r > 0.0:
-                    d = dw_dr(r, eps) / r
+                if gradients:
+                    d = dw_dr_over_r(r, eps)
                     gx[k] = d * dx
                     gy[k] = d * dy
                 else:
-                    gx[k] = 0.0
-                    gy[k] = 0.0
+                    wij[k] = w(r, eps)
                 k += 1
     return k
 
@@ -90,7 +87,7 @@ def fill_neighbours(qx, qy, x, y, eps, x0, y0, size, ncx, ncy, start_a, order_a,
                     start, end, gradients, nbr, wij, gx, gy):
     """Fill the list of query point i from start[i] on and set end[i]: nbr[k] = j
     and either wij[k] = W(r_ij) or (gx, gy)[k] = grad_i W_ij (the gradient with
-    respect to the query point, dW/dr (r_i - r_j)/r), as `gradients` says."""
+    respect to the query point, (dW/dr)/r (r_i - r_j)), as `gradients` says."""
     r2max = 4.0 * size * size
     for i in nb.prange(qx.size):
         ax, bx, ay, by = _cell_range(qx[i], qy[i], x0, y0, size, ncx, ncy)

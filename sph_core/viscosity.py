@@ -5,5 +5,6 @@ import numba as nb
 
 
 @nb.njit(cache=True, inline="always")
-def pi_ij(ux, uy, rx, ry, r2):
-    return (ux * rx + uy * ry) / r2
+def pi_ij(ux, uy, rx, ry, inv_r2):
+    """inv_r2 = 1/|r_j - r_i|^2 (one division per pair, shared with the diffusion term)."""
+    return (ux * rx + uy * ry) * inv_r2
