@@ -1,5 +1,5 @@
 """sph_core against PySPH (issue 5, item 2) on the Martin & Moyce dam break
-(benchmarks/cases.py): the same fluid lattice (block h/dx = 20, 40, 80, 160),
+(benchmarks/common.py): the same fluid lattice (block h/dx = 20, 40, 80, 160),
 the same physical time (T = 3.6), c0, kernel, support, delta and viscosity;
 each code with its own walls and its own time step (sph_core: ghost
 particles, RK4 at CFL 1.5 eps/c0 (paper II); PySPH: boundary particles, PEC at

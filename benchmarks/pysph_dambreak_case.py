@@ -3,13 +3,14 @@ delta_sph=True, Marrone et al. 2011), set up like sph_core's case in
 benchmarks/pysph_compare.py: column a x 2a at the left wall of a tank 8a
 long, a = 2.25 in, block h/dx = RES (same fluid lattice, (i + 1/2) dx),
 c0 = 10 sqrt(g 2a), linear EOS (Tait with gamma = 1), Wendland C2 kernel of
-support 4 dx (PySPH's WendlandQuintic in 2D, h = 2 dx), delta = 0.1, no
-viscosity. Walls: PySPH's own boundary particles (4 layers, EOS and
-continuity). Integrator: the scheme's default, PEC.
+support 4 dx (PySPH's WendlandQuintic in 2D, h = 2 dx), delta = 0.1,
+artificial viscosity ALPHA (PySPH's alpha h c0 rho0 pi_ij is sph_core's
+alpha eps c0 rho0 pi_ij). Walls: PySPH's own boundary particles (4 layers,
+EOS and continuity). Integrator: the scheme's default, PEC, at dt = CFL h/c0.
 
 Runs only inside the PySPH virtual environment (it imports nothing of slosh):
     OMP_NUM_THREADS=2 python pysph_dambreak_case.py RES T_END OUT_JSON CFL ALPHA
-(time step CFL h/c0, artificial viscosity ALPHA) and writes the front history x_max(t), the run's wall time (after PySPH's
+and writes the front history x_max(t), the run's wall time (after PySPH's
 code generation and compilation) and PySPH's own per-kernel profile."""
 
 import json
@@ -42,7 +43,8 @@ class MartinMoyce(Application):
                            gamma=1.0, gy=-G, alpha=self.alpha, beta=0.0, delta=0.1, delta_sph=True)
 
     def configure_scheme(self):
-        self.scheme.configure_solver(kernel=WendlandQuintic(dim=2), tf=self.t_end, pfreq=10**9, dt=self.cfl * self.h / C0)
+        self.scheme.configure_solver(kernel=WendlandQuintic(dim=2), tf=self.t_end, pfreq=10**9,
+                                     dt=self.cfl * self.h / C0)
 
     def create_particles(self):
         dx, L, H = self.dx, 8 * A, 3 * A
@@ -82,7 +84,8 @@ def main():
     t, x = np.array(app.front).T
     json.dump({"resolution": int(res), "particles": int(app.particles[0].get_number_of_particles()),
                "wall_particles": int(app.particles[1].get_number_of_particles()), "dt": float(app.solver.dt),
-               "steps": len(t), "wall_s": wall, "t": t.tolist(), "front_x": x.tolist(), "profile": prof}, open(out, "w"))
+               "steps": len(t), "wall_s": wall, "t": t.tolist(), "front_x": x.tolist(), "profile": prof},
+              open(out, "w"))
 
 
 if __name__ == "__main__":

@@ -2,7 +2,8 @@
 co-simulation reads from it (probes, loads, diagnostics, snapshots).
 
 Stage order of one right-hand side: (1) EOS and volumes of the fluid, (2) cell
-list of fluid and ghosts, (3) ghosts from their mirror points (MLS, free slip,
+list of the fluid (the ghosts' is sorted once: they are fixed in the tank
+frame), (3) ghosts from their mirror points (MLS, free slip,
 Neumann), (4) renormalization matrix and <grad rho>, (5) body force,
 (6) continuity with density diffusion and momentum with viscosity, (7) the
 short-range wall guard (boundary.add_wall_guard)."""
@@ -142,8 +143,8 @@ class SPHSolver:
         _load_fluid(s, self.mass, nf, c.density, self.c0, self.X, self.Y, self.U, self.V, self.R, self.P, self.VOL)
         self.grid.bin(s[0], s[1])
         m = self.nl_mirror.build(self.mx, self.my, self.X, self.Y, self.grid)
-        update_ghosts(nf, self.mx, self.my, self.flip_x, self.flip_y, self.kappa_mirror, m.start, m.end, m.nbr, m.w, self.X, self.Y,
-                      self.U, self.V, self.R, self.P, self.VOL, self.GX, self.GY, self.FXW, self.FYW,
+        update_ghosts(nf, self.mx, self.my, self.flip_x, self.flip_y, self.kappa_mirror, m.start, m.end, m.nbr, m.w,
+                      self.X, self.Y, self.U, self.V, self.R, self.P, self.VOL, self.GX, self.GY, self.FXW, self.FYW,
                       c.density, self.c0, self.PW)
         f = self.nl_fluid.build(self.X[:nf], self.Y[:nf], self.X, self.Y, self.grid, self.wall_grid)
         renormalize(nf, f.start, f.end, f.nbr, f.gx, f.gy, self.X, self.Y, self.R, self.VOL, self.GX, self.GY,
