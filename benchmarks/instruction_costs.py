@@ -1,17 +1,18 @@
 """What a scene pays for features it does not use, counted in instructions
 (issue 5, item 4): wall clocks on a shared 2-core machine scatter by ~10%,
 which cannot judge a 2% criterion; valgrind's callgrind counts the
-instructions executed, the same on every run of the same code and input
-whatever else the machine does.
+instructions executed, whatever else the machine does (with Python's hash
+seed fixed; the baseline is counted twice to show what still varies).
 
 Each variant runs in its own process under `valgrind --tool=callgrind
 --instr-atstart=no` with one numba thread; instrumentation is switched on
-(callgrind's client requests, from a 10-line C helper built here with gcc)
+(callgrind's client requests, from a 3-line C helper built here with gcc)
 only around `steps` communication steps of 0.01 s of the SPH solver on lr1
 (h/dx = 5), after a warm-up step, so imports and compilation are not counted.
 Variants: sway only; the same with a zero roll declared; with a roll
 present (1e-9 rad, the rotational terms run); with the three probes read
-every step. Ratios against sway only.
+every step; sway only again (how well a count repeats). Ratios against the
+first sway-only count.
     python benchmarks/instruction_costs.py [--steps 10]
 Writes benchmarks/results/instruction_costs.json. Figures only."""
 
@@ -53,7 +54,7 @@ def child(variant: str, steps: int, lib: str) -> None:
     from slosh.scene import load_scene
     from sph_core import SPHSolver
 
-    overrides, probes = VARIANTS[variant]
+    overrides, probes = VARIANTS[variant.removesuffix("_again")]
     scene = load_scene("lr1", ["sph.resolution=5", "sph.settle=0.0"] + overrides)
     L = scene.tank.length
     s = SPHSolver(scene.sph_config(), [0.95 * L, 0.99 * L, L] if probes else ())
@@ -72,7 +73,7 @@ def child(variant: str, steps: int, lib: str) -> None:
 
 def count(variant: str, steps: int, lib: Path, tmp: Path) -> dict:
     out = tmp / f"callgrind.{variant}"
-    env = dict(os.environ, NUMBA_NUM_THREADS="1")
+    env = dict(os.environ, NUMBA_NUM_THREADS="1", PYTHONHASHSEED="0")  # the same dict and set orders every run
     done = subprocess.run(["valgrind", "--tool=callgrind", "--instr-atstart=no", f"--callgrind-out-file={out}.%p",
                            sys.executable, __file__, "--child", variant, "--steps", str(steps), "--lib", str(lib)],
                           capture_output=True, text=True, env=env, timeout=3600)
@@ -99,7 +100,7 @@ def main(argv=None):
         tmp = Path(tmp)
         lib = build_helper(tmp)
         counts = {}
-        for v in VARIANTS:
+        for v in list(VARIANTS) + ["sway_only_again"]:  # the baseline twice: the count's own repeatability
             counts[v] = count(v, args.steps, lib, tmp)
             print(f"{v:20s}: {counts[v]['instructions']:>14,d} instructions over {counts[v]['sph_steps']} SPH steps",
                   flush=True)
