@@ -14,7 +14,7 @@ import numpy as np
 
 from modal_core.fft import fft_inplace, fft_size, twiddles
 
-FFT_FROM = 128  # modes: "auto" sums by FFT from here on (benchmarks/modal_sums.py: the costs cross at N ~ 120)
+FFT_FROM = 128  # modes: "auto" sums by FFT from here on (benchmarks/modal_sums.py: the costs cross at N = 105-122)
 
 
 def sums_work(modes: int, sums: str = "auto") -> np.ndarray:

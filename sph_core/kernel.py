@@ -18,15 +18,6 @@ def w(r, eps):
 
 
 @nb.njit(cache=True, inline="always")
-def dw_dr(r, eps):
-    q = r / eps
-    if q >= 2.0:
-        return 0.0
-    a = 1.0 - 0.5 * q
-    return -35.0 / (4.0 * math.pi * eps * eps * eps) * q * a * a * a
-
-
-@nb.njit(cache=True, inline="always")
 def dw_dr_over_r(r, eps):
     q = r / eps
     if q >= 2.0:

@@ -6,7 +6,7 @@ import pytest
 
 from sph_core import SPHConfig, SPHSolver
 from sph_core.forces import fluid_rhs
-from sph_core.kernel import dw_dr, dw_dr_over_r, w
+from sph_core.kernel import dw_dr_over_r, w
 from sph_core.neighbours import CellGrid, NeighbourList
 from sph_core.renormalization import renormalize
 
@@ -18,8 +18,10 @@ def test_wendland_kernel_is_normalised():
     r = (np.arange(4000) + 0.5) * (2 * eps / 4000)
     dr = 2 * eps / 4000
     assert np.sum([w(x, eps) * 2 * np.pi * x for x in r]) * dr == pytest.approx(1.0, abs=1e-6)
-    assert np.sum([dw_dr(x, eps) * x * 2 * np.pi * x for x in r]) * dr == pytest.approx(-2.0, abs=1e-6)
-    assert np.allclose([dw_dr_over_r(x, eps) * x for x in r], [dw_dr(x, eps) for x in r], rtol=1e-12, atol=0)
+    assert np.sum([dw_dr_over_r(x, eps) * x * x * 2 * np.pi * x for x in r]) * dr == pytest.approx(-2.0, abs=1e-6)
+    h = 1e-6 * eps  # central difference of W: truncation ~1e-12, round-off ~1e-9 relative; 1e-6 leaves margin
+    fd = [(w(x + h, eps) - w(x - h, eps)) / (2 * h * x) for x in r[10:-10]]
+    assert np.allclose([dw_dr_over_r(x, eps) for x in r[10:-10]], fd, rtol=1e-6)
 
 
 def block_with_linear_density(n=24, dx=0.01, grad=(3.0, -7.0), rho0=1000.0):
