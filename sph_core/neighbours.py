@@ -87,14 +87,18 @@ def fill_neighbours(qx, qy, x, y, eps, x0, y0, size, ncx, ncy, start_a, order_a,
                     start, end, gradients, nbr, wij, gx, gy):
     """Fill the list of query point i from start[i] on and set end[i]: nbr[k] = j
     and either wij[k] = W(r_ij) or (gx, gy)[k] = grad_i W_ij (the gradient with
-    respect to the query point, (dW/dr)/r (r_i - r_j)), as `gradients` says."""
+    respect to the query point, (dW/dr)/r (r_i - r_j)), as `gradients` says.
+    Returns the number of pairs written."""
     r2max = 4.0 * size * size
+    pairs = 0
     for i in nb.prange(qx.size):
         ax, bx, ay, by = _cell_range(qx[i], qy[i], x0, y0, size, ncx, ncy)
         k = _fill_in(qx[i], qy[i], x, y, eps, r2max, ax, bx, ay, by, ncx, start_a, order_a, start[i],
                      gradients, nbr, wij, gx, gy)
         end[i] = _fill_in(qx[i], qy[i], x, y, eps, r2max, ax, bx, ay, by, ncx, start_b, order_b, k,
                           gradients, nbr, wij, gx, gy)
+        pairs += end[i] - start[i]
+    return pairs
 
 
 class CellGrid:
@@ -139,6 +143,7 @@ class NeighbourList:
         self.counts = np.empty(n_query, dtype=np.int64)
         self.start = np.zeros(n_query + 1, dtype=np.int64)
         self.end = np.zeros(n_query, dtype=np.int64)
+        self.pairs = 0  # written by the last build
         self._capacity = -1
         self._reserve(0)
 
@@ -149,10 +154,6 @@ class NeighbourList:
             self.w = np.empty(0 if self.gradients else c)
             self.gx, self.gy = (np.empty(c if self.gradients else 0) for _ in range(2))
 
-    @property
-    def pairs(self) -> int:
-        return int(np.sum(self.end - self.start[:-1]))
-
     def build(self, qx, qy, x, y, grid: CellGrid, more: CellGrid = None):
         """Neighbours of the query points among the particles binned in grid
         (and in `more`, a grid of the same geometry); x, y hold the positions
@@ -161,6 +162,6 @@ class NeighbourList:
         count_candidates(qx, qy, g.x0, g.y0, g.size, g.ncx, g.ncy, g.cell_start, h.cell_start, self.counts)
         np.cumsum(self.counts, out=self.start[1:])
         self._reserve(self.start[-1])
-        fill_neighbours(qx, qy, x, y, self.eps, g.x0, g.y0, g.size, g.ncx, g.ncy, g.cell_start, g.order,
+        self.pairs = fill_neighbours(qx, qy, x, y, self.eps, g.x0, g.y0, g.size, g.ncx, g.ncy, g.cell_start, g.order,
                         h.cell_start, h.order, self.start, self.end, self.gradients, self.nbr, self.w, self.gx, self.gy)
         return self
