@@ -44,13 +44,13 @@ def pysph_python(venv: Path) -> Path:
     return py
 
 
-def run_pysph(py: Path, resolution: int, alpha: float, threads: int, out: Path) -> dict:
-    """PySPH at the largest time step of PYSPH_CFLS that runs through (a blown-up
+def run_pysph(py: Path, resolution: int, alpha: float, threads: int, out: Path, cfls=PYSPH_CFLS) -> dict:
+    """PySPH at the largest time step of cfls that runs through (a blown-up
     run ends in PySPH's error on too many cells); {"failed": [...]} if none does."""
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
     t_end = MM_T_END / mm_scale()
     failed = []
-    for cfl in PYSPH_CFLS:
+    for cfl in cfls:
         t0 = time.perf_counter()
         done = subprocess.run([str(py), str(HERE / "pysph_dambreak_case.py"), str(resolution), repr(t_end),
                                str(out), str(cfl), str(alpha)], env=env, cwd=out.parent, capture_output=True,
@@ -150,7 +150,8 @@ def main(argv=None):
             case = args.out.with_name(f"pysph_case_{res}_{alpha}.json")
             theirs = run_pysph(py, res, alpha, args.threads, case)
             if "wall_s" in theirs and repeats(res) > 1:
-                again = [run_pysph(py, res, alpha, args.threads, case) for _ in range(repeats(res) - 1)]
+                again = [run_pysph(py, res, alpha, args.threads, case, (theirs["cfl"],))
+                         for _ in range(repeats(res) - 1)]
                 theirs["wall_s"] = min([theirs["wall_s"]] + [r["wall_s"] for r in again])
                 theirs["runs"] = repeats(res)
             row = {"resolution": res, "alpha": alpha, "sph_core": ours, "pysph": theirs}
