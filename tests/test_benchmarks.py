@@ -54,7 +54,7 @@ def test_modal_sums_benchmark_pieces(bench):
     rows = [{"modes": 64, "direct_s": 1.0, "fft_s": 2.0}, {"modes": 256, "direct_s": 2.0, "fft_s": 1.0}]
     assert ms.crossing(rows) == pytest.approx(128.0)  # log-log midpoint
     d = ms.run_difference(4)
-    assert d["max_abs_diff_m"] < 1e-12 * d["max_abs_eta_m"] * 1e3
+    assert d["max_abs_diff_m"] < 1e-9 * d["max_abs_eta_m"]  # round-off only: the FFT sums are exact
 
 
 def test_speed_accuracy_pieces(bench, tmp_path, fmus):
@@ -78,7 +78,8 @@ def test_scaling_and_throughput_pieces(bench):
     t, s = sc.step_time(3, 1, 1)
     assert t > 0.0 and sc.array_bytes(s) > 8 * 5 * s.nf
     r = bench("sph_throughput").throughput(3, 2.0, 1, steps=1)
-    assert r["fluid_particles"] == r["steps"] * r["particle_steps_per_s"] * r["wall_s"] > 0
+    assert r["fluid_particles"] > 0
+    assert r["particle_steps_per_s"] * r["wall_s"] == pytest.approx(r["fluid_particles"] * r["steps"], rel=1e-12)
     assert bench("modal_throughput").step_cost(4, repeats=3) > 0.0
 
 
