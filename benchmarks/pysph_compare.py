@@ -89,7 +89,7 @@ def profile_sph_core(resolution: int, alpha: float, steps: int = 100) -> dict:
         return wrapper
 
     targets = [(sol, n) for n in ("_load_fluid", "update_ghosts", "renormalize", "body_force", "fluid_rhs",
-                                   "add_wall_guard", "_check_state")]
+                                   "add_wall_guard", "_check_state", "stable_step", "power", "reflect_into_tank")]
     targets += [(nbrs, n) for n in ("build_cells", "count_candidates", "fill_neighbours")]
     targets += [(integ, n) for n in ("_combine", "_finish")]
     saved = [(m, n, getattr(m, n)) for m, n in targets]
@@ -98,10 +98,11 @@ def profile_sph_core(resolution: int, alpha: float, steps: int = 100) -> dict:
     try:
         for m, n, f in saved:
             setattr(m, n, timed(n, f))
-        t0 = time.perf_counter()
+        t0, first = time.perf_counter(), s.steps
         for i in range(steps):
             s.advance(i * s.dt, s.dt, np.zeros(9))
         total = time.perf_counter() - t0
+        steps = s.steps - first  # the state sizes each step: an interval of s.dt may take more than one
     finally:
         for m, n, f in saved:
             setattr(m, n, f)

@@ -48,6 +48,8 @@ SPH_PARAMETERS = TANK_PARAMETERS + (
     ("cfl", "sph.cfl", 1.5, "CFL number, dt = cfl eps/c0"),
     ("sound_speed", "sph.sound_speed", 0.0, "c0 [m/s]; 0: 10 sqrt(gravity_bound h)"),
     ("gravity_bound", "sph.gravity_bound", 9.81, "largest effective gravity of the motion [m/s^2]"),
+    ("walls", "sph.walls", "ghosts", "wall treatment: ghosts (fixed ghosts) or mirror (mirror particles)"),
+    ("shifting", "sph.shifting", 0, "1: delta-plus-SPH particle shifting and tensile instability control"),
     ("with_roll", "motion.roll", 0, "1: evaluate the rotational body-force terms"),
     ("block_width", "sph.block[0]", 0.0, "dam-break block width [m]; 0: a layer of depth h"),
     ("block_height", "sph.block[1]", 0.0, "dam-break block height [m]"),
@@ -55,8 +57,8 @@ SPH_PARAMETERS = TANK_PARAMETERS + (
     ("settle", "sph.settle", 0.5, "damped settling of a layer at rest before t = 0 [s]"),
     ("snapshot_dir", "sph.snapshot_dir", "", "folder of the VTK snapshots"),
 )
-DIAGNOSTIC_OUTPUTS = ("particles", "time_step", "rho_min", "rho_max", "kinetic_energy", "mach", "steps")
-MACH_LIMIT = 0.1  # c0 an order of magnitude above the largest flow speed (paper section II, after eq. II.1)
+DIAGNOSTIC_OUTPUTS = ("particles", "time_step", "time_step_min", "rho_min", "rho_max", "kinetic_energy", "mach",
+                      "steps", "wall_reflections")
 
 
 def parameter_name(params, field: str) -> str:
@@ -95,6 +97,7 @@ def sph_values(scene: Scene, snapshot_dir="") -> dict:
     return {**{k: v for k, v in modal_values(scene).items() if k in {n for n, *_ in TANK_PARAMETERS}},
             "resolution": sp.resolution, "sph_viscosity": sp.viscosity, "eps_over_dx": sp.eps_over_dx,
             "cfl": sp.cfl, "sound_speed": sp.sound_speed, "gravity_bound": scene.gravity_bound(),
+            "walls": sp.walls, "shifting": int(sp.shifting),
             "with_roll": int(scene.motion_config().has_roll),
             "block_width": sp.block[0] if sp.block else 0.0, "block_height": sp.block[1] if sp.block else 0.0,
             "snapshot_interval": sp.snapshot_interval, "settle": sp.settle, "snapshot_dir": str(snapshot_dir)}

@@ -9,16 +9,18 @@ from pythonfmu import Fmi2Causality, Fmi2Slave
 from pythonfmu.enums import Fmi2Status
 
 from fmus import adapter
-from fmus.parameters import (DIAGNOSTIC_OUTPUTS, KINEMATICS, LOAD_OUTPUTS, MACH_LIMIT, PROBE_OUTPUTS,
+from fmus.parameters import (DIAGNOSTIC_OUTPUTS, KINEMATICS, LOAD_OUTPUTS, PROBE_OUTPUTS,
                              SPH_PARAMETERS, parameter_name)
 
 _DESCRIPTIONS = {
     **adapter.SOLVER_OUTPUT_DESCRIPTIONS,
     "valid": "false once the SPH run has failed (particle outside the tank, non-finite state)",
-    "particles": "number of fluid particles", "time_step": "SPH time step [s]",
+    "particles": "number of fluid particles", "time_step": "last SPH time step [s]",
+    "time_step_min": "smallest SPH time step so far [s]",
+    "wall_reflections": "particles the wall safety net put back into the tank so far (each use is logged)",
     "rho_min": "smallest particle density [kg/m^3]", "rho_max": "largest particle density [kg/m^3]",
     "kinetic_energy": "kinetic energy of the liquid in the tank frame [J]", "steps": "SPH steps taken",
-    "mach": "largest particle speed over the sound speed c0 (weakly compressible: keep below 0.1)",
+    "mach": "largest particle speed over the sound speed c0 (weakly compressible: keep below 0.2)",
 }
 
 
@@ -34,6 +36,7 @@ class SPHSloshing(Fmi2Slave):
         self._warned = False
         self._next_snapshot = 0.0
         self._snapshots = 0
+        self._reflections = 0
         adapter.register_parameters(self, SPH_PARAMETERS)
         adapter.register_kinematics(self, Fmi2Causality.input)
         adapter.register_outputs(self, tuple(PROBE_OUTPUTS) + LOAD_OUTPUTS + ("valid",) + DIAGNOSTIC_OUTPUTS,
@@ -50,7 +53,8 @@ class SPHSloshing(Fmi2Slave):
             sp = sph_from_dict({"resolution": p["resolution"], "viscosity": p["sph_viscosity"],
                                 "eps_over_dx": p["eps_over_dx"], "cfl": p["cfl"],
                                 "sound_speed": p["sound_speed"], "block": block,
-                                "snapshot_interval": p["snapshot_interval"], "settle": p["settle"]}, tank, fluid)
+                                "snapshot_interval": p["snapshot_interval"], "settle": p["settle"],
+                                "walls": p["walls"], "shifting": bool(p["shifting"])}, tank, fluid)
             if not p["gravity_bound"] > 0.0:
                 raise SceneError("sph.gravity_bound", f"must be > 0 m/s^2, got {p['gravity_bound']}")
             cfg = SPHConfig(length=tank.length, height=tank.height, depth=fluid.depth, breadth=tank.breadth,
@@ -59,7 +63,7 @@ class SPHSloshing(Fmi2Slave):
                             g_max=p["gravity_bound"], axis=(p["roll_axis_x"], p["roll_axis_y"]),
                             with_roll=bool(p["with_roll"]),
                             block_width=block[0] if block else 0.0, block_height=block[1] if block else 0.0,
-                            settle=sp.settle)
+                            settle=sp.settle, walls=sp.walls, shifting=sp.shifting)
             self._interval = sp.snapshot_interval
             self._dir = Path(p["snapshot_dir"] or ".")
             self._solver = SPHSolver(cfg, [x * tank.length for x in PROBE_OUTPUTS.values()])
@@ -71,6 +75,8 @@ class SPHSloshing(Fmi2Slave):
             adapter.refuse(self, f"SPHSloshing initialisation failed: {exc}")
 
     def _publish(self):
+        from sph_core.config import MACH_MAX
+
         s = self._solver
         for name, value in zip(LOAD_OUTPUTS, s.loads()):  # first: its stages serve the probes too
             setattr(self, name, float(value))
@@ -78,13 +84,18 @@ class SPHSloshing(Fmi2Slave):
             setattr(self, name, float(value))
         d = s.diagnostics()
         self.particles, self.time_step, self.steps = float(d["particles"]), d["dt"], float(d["steps"])
+        self.time_step_min, self.wall_reflections = d["dt_min"], float(d["reflections"])
+        if d["reflections"] > self._reflections:
+            self.log(f"at t = {s.t:.6g} s the wall safety net put {d['reflections'] - self._reflections} "
+                     f"particle(s) back into the tank ({d['reflections']} so far)", Fmi2Status.warning)
+            self._reflections = d["reflections"]
         self.rho_min, self.rho_max, self.kinetic_energy = d["rho_min"], d["rho_max"], d["kinetic_energy"]
         self.mach = d["mach"]
-        if self.mach > MACH_LIMIT and not self._warned:
+        if self.mach > MACH_MAX and not self._warned:
             self._warned = True
-            self.log(f"at t = {s.t:.6g} s the Mach number reached {self.mach:.3g} > {MACH_LIMIT}: the flow is too "
+            self.log(f"at t = {s.t:.6g} s the Mach number reached {self.mach:.3g} > {MACH_MAX}: the flow is too "
                      f"fast for c0 = {s.c0:.4g} m/s (pressure errors ~ Mach^2); raise sound_speed to about "
-                     f"{10 * self.mach * s.c0:.3g} m/s", Fmi2Status.warning)
+                     f"{self.mach * s.c0 / MACH_MAX:.3g} m/s", Fmi2Status.warning)
         if self._interval > 0.0 and s.t >= self._next_snapshot - 1e-12:
             from fmus.vtk import write_particles
             write_particles(self._dir / f"sph_{self._snapshots:05d}.vtk", s.snapshot(), s.t)
@@ -109,5 +120,6 @@ class SPHSloshing(Fmi2Slave):
         return adapter.guarded(self, "SPHSloshing.do_step", self._step, current_time, step_size)
 
 
-adapter.with_fmu_state(SPHSloshing, ("_refusal", "_initialized", "_warned", "_next_snapshot", "_snapshots"),
+adapter.with_fmu_state(SPHSloshing, ("_refusal", "_initialized", "_warned", "_next_snapshot", "_snapshots",
+                                       "_reflections"),
                        SPH_PARAMETERS)

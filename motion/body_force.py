@@ -32,6 +32,17 @@ def effective_gravity(kin, g):
     return -translational_force(kin, g)[1]
 
 
+@nb.njit(cache=True, inline="always")
+def body_force_at(kin, f0x, f0y, x, y, u, v, x0, y0):
+    """f at one point (x, y) moving at (u, v), given the uniform part (f0x, f0y)
+    of translational_force: adds the Euler, centrifugal and Coriolis terms."""
+    w = kin[7]
+    dw = kin[8]
+    rx = x - x0
+    ry = y - y0
+    return f0x + dw * ry + w * w * rx + 2.0 * w * v, f0y - dw * rx + w * w * ry - 2.0 * w * u
+
+
 @nb.njit(cache=True)
 def body_force(kin, x, y, u, v, x0, y0, g, with_roll, fx, fy):
     """Fill fx, fy (arrays like x) with the body force at points (x, y) moving
@@ -43,13 +54,8 @@ def body_force(kin, x, y, u, v, x0, y0, g, with_roll, fx, fy):
             fx[i] = f0x
             fy[i] = f0y
         return
-    w = kin[7]
-    dw = kin[8]
     for i in range(x.size):
-        rx = x[i] - x0
-        ry = y[i] - y0
-        fx[i] = f0x + dw * ry + w * w * rx + 2.0 * w * v[i]
-        fy[i] = f0y - dw * rx + w * w * ry - 2.0 * w * u[i]
+        fx[i], fy[i] = body_force_at(kin, f0x, f0y, x[i], y[i], u[i], v[i], x0, y0)
 
 
 @nb.njit(cache=True)

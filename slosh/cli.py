@@ -155,11 +155,11 @@ def cmd_reproduce(args):
 
 def cmd_stability(args):
     """Run the stability matrix (QUICK, or LONG with --long); write stability.md and .json."""
-    from slosh.stability import LONG, QUICK, as_json, markdown, run_case
+    from slosh.stability import LONG, QUICK, as_json, markdown, run_case, violent
 
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
-    cases = LONG if args.long else QUICK
+    cases = violent() if args.violent else (LONG + violent()) if args.long else QUICK
     outcomes = []
     for i, case in enumerate(cases):
         outcomes.append(run_case(case))
@@ -238,7 +238,10 @@ def build_parser():
     q.add_argument("--scheduler", default="local", help="Dask: 'local', 'serial' or a scheduler address")
     q.set_defaults(fn=cmd_reproduce)
     q = sub.add_parser("stability", help="stability matrix: scenes at the extremes, outcome table")
-    q.add_argument("--long", action="store_true", help="the long runs (modal 2000, SPH 200 periods)")
+    q.add_argument("--long", action="store_true",
+                   help="the long runs (modal 2000, SPH 200 periods) and the violent set")
+    q.add_argument("--violent", action="store_true",
+                   help="the violent set: INSEAN breaking, A/h = 3, roll 30 deg, heave at 0.9 g, dam break")
     q.add_argument("--out", default="out/stability")
     q.set_defaults(fn=cmd_stability)
     q = sub.add_parser("demo", help="the main job: lr1 near resonance, modal and SPH (h/dx = 8), 20 s")

@@ -16,6 +16,7 @@ import numpy as np
 
 G = 9.81  # m/s^2, DESIGN section 1
 SOLVERS = ("modal", "sph")
+WALLS = ("ghosts", "mirror")  # SPH wall treatments (sph_core.boundary, sph_core.mirror)
 COUPLINGS = ("gauss-seidel", "jacobi")
 SUMS = ("auto", "direct", "fft")  # quadratic sums of the modal system (modal_core.rhs.sums_work)
 BUILTIN = ("lr1", "lr2", "general2d", "insean", "still")
@@ -168,6 +169,8 @@ class SphSpec:
     block: tuple = ()          # (width, height) [m] of a dam-break block at the left wall; empty: a layer
     snapshot_interval: float = 0.0  # [s] between VTK particle snapshots; 0: none
     settle: float = 0.5        # [s] of damped settling of a layer before t = 0 (0 for a block)
+    walls: str = "ghosts"      # "ghosts" (fixed ghosts, Marrone et al. 2011) or "mirror" (mirror particles)
+    shifting: bool = False     # delta-plus-SPH particle shifting and tensile instability control
 
 
 @dataclass(frozen=True)
@@ -247,7 +250,7 @@ class Scene:
                          c0=sp.sound_speed, g_max=self.gravity_bound(), axis=self.motion.axis,
                          with_roll=self.motion_config().has_roll,
                          block_width=blk[0] if blk else 0.0, block_height=blk[1] if blk else 0.0,
-                         settle=sp.settle)
+                         settle=sp.settle, walls=sp.walls, shifting=sp.shifting)
 
     def modal_config(self):
         from modal_core import ModalConfig
@@ -385,7 +388,10 @@ def sph_from_dict(d, tank: Tank, fluid: Fluid) -> SphSpec:
                    sp.num("sound_speed", 0.0, lo=0.0, lo_open=False),
                    tuple(float(b) for b in block),
                    sp.num("snapshot_interval", 0.0, lo=0.0, lo_open=False),
-                   sp.num("settle", 0.0 if block else 0.5, lo=0.0, lo_open=False))
+                   sp.num("settle", 0.0 if block else 0.5, lo=0.0, lo_open=False),
+                   sp.text("walls", "ghosts"), sp.boolean("shifting", False))
+    if spec.walls not in WALLS:
+        raise SceneError(sp.name("walls"), f"must be one of {list(WALLS)}, got {spec.walls!r}")
     if block and spec.settle > 0.0:
         raise SceneError(sp.name("settle"), "must be 0 with a dam-break block (it would collapse while settling)")
     sp.finish()

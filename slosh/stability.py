@@ -7,7 +7,16 @@ the range warnings, the largest |eta|/h at the probes, and the energy growth
 E_max(last quarter) / E_max(second quarter) (kinetic + potential in the tank
 frame for SPH, the linear modal energy for the modal system; above 1.5 on a
 run of >= 20 periods means it is not bounded). `slosh stability` writes the
-table (Markdown and JSON); tests/test_stability.py runs QUICK and checks it."""
+table (Markdown and JSON); tests/test_stability.py runs QUICK and checks it.
+
+The violent set (VIOLENT, `slosh stability --violent`; issue 15) holds the
+paper's breaking INSEAN cases and the extremes of sway, roll, heave and a dam
+break at the default sound speed; each is judged on: completed, no particle
+outside, mass exact, finite, the largest Mach below sph_core.config.MACH_MAX,
+and the energy excess (stored energy gained beyond the body force's work,
+SPHSolver.diagnostics) below EXCESS_LIMIT of the liquid's potential energy
+M g h/2 (h the filling or the block height).
+The wall safety net's uses and the smallest step are reported."""
 
 import math
 import time
@@ -18,6 +27,7 @@ import numpy as np
 from slosh.scene import load_scene
 
 GROWTH_LIMIT = 1.5  # energy growth ratio beyond which a long run counts as unbounded
+EXCESS_LIMIT = 0.05  # energy made by the scheme, of the liquid's potential energy M g h/2 above the bottom
 
 
 @dataclass(frozen=True)
@@ -29,6 +39,8 @@ class Case:
     periods: float       # of the first harmonic of the motion (sway, roll, heave)
     expect: str = "stable"  # "stable", "flagged" (modal leaves its range), "warned" (outside Boussinesq range),
     #                         "known failure" (README, Known limitations: recorded, expected to fail)
+    seconds: float = 0.0    # > 0: run this long [s] instead (a dam break has no forcing period)
+    violent: bool = False   # judged as the violent set (Mach, energy excess)
 
 
 @dataclass
@@ -49,6 +61,10 @@ class Outcome:
     warnings: list = field(default_factory=list)
     probe_rms: float = 0.0      # m, RMS of eta at x/L = 0.95 over the run
     mach: float = 0.0           # SPH: largest particle speed / c0 met
+    reflections: int = 0        # SPH: uses of the wall safety net
+    dt_min: float = 0.0         # SPH: smallest step [s]
+    steps: int = 0              # SPH: steps taken
+    energy_excess: float = 0.0  # SPH: largest energy made by the scheme, of the run's energy scale
 
     @property
     def verdict(self) -> str:
@@ -67,6 +83,9 @@ class Outcome:
             ok = ok and self.flagged_at is not None
         if self.case.expect == "warned":
             ok = ok and bool(self.warnings)
+        if self.case.violent:
+            from sph_core.config import MACH_MAX
+            ok = ok and self.mach < MACH_MAX and self.energy_excess < EXCESS_LIMIT
         return ok and bounded
 
 
@@ -129,9 +148,10 @@ def run_sph(case: Case, scene) -> Outcome:
     solver = SPHSolver(scene.sph_config(), [p * scene.tank.length for p in scene.probes])
     mass0, nf = solver.mass.copy(), solver.nf
     T = _period(scene)
-    n = int(math.ceil(case.periods * T / solver.dt))
-    every = max(1, int(round(T / 20 / solver.dt)))
+    n = int(math.ceil((case.seconds or case.periods * T) / solver.dt))
+    every = max(1, int(round(min(T, n * solver.dt) / 20 / solver.dt)))
     energy, eta95 = [], []
+    excess = 0.0
     try:
         for i in range(n):
             t = i * solver.dt
@@ -140,6 +160,7 @@ def run_sph(case: Case, scene) -> Outcome:
                 d = solver.diagnostics()
                 eta = solver.elevations()
                 energy.append(d["kinetic_energy"] + d["potential_energy"])
+                excess = max(excess, d["energy_excess"])
                 out.mach = max(out.mach, d["mach"])
                 eta95.append(eta[0])
                 out.max_eta_over_h = max(out.max_eta_over_h, float(np.abs(eta).max() / scene.fluid.depth))
@@ -152,6 +173,9 @@ def run_sph(case: Case, scene) -> Outcome:
         out.outside = int(np.sum(~((x >= 0) & (x <= L) & (y >= 0) & (y <= H))))
     out.wall = time.perf_counter() - t0
     out.periods = out.seconds / T
+    out.reflections, out.dt_min, out.steps = solver.reflections, solver.dt_min, solver.steps
+    h = solver.cfg.block_height or solver.cfg.depth
+    out.energy_excess = excess / (0.5 * solver.diagnostics()["mass"] * solver.cfg.g * h)
     out.mass_exact = solver.nf == nf and np.array_equal(solver.mass, mass0)
     out.energy_growth = _growth(energy)
     out.probe_rms = float(np.sqrt(np.mean(np.square(eta95)))) if eta95 else 0.0
@@ -199,6 +223,37 @@ QUICK = (
     Case("long: lr1 omega/omega_r = 0.9", "modal", "lr1", ("motion.sway.omega_ratio=0.9",), 200),
     Case("long: lr1 omega/omega_r = 0.9", "sph", "lr1", ("motion.sway.omega_ratio=0.9",) + _SPH, 20),
 )
+_A = 2.25 * 0.0254  # Martin & Moyce (1952) column width a [m]
+_DAM = ("tank.length=%g" % (8 * _A), "tank.height=%g" % (3 * _A), "fluid.depth=%g" % (2 * _A),
+        "sph.block=[%g, %g]" % (_A, 2 * _A), "sph.settle=0", "sph.viscosity=0", "sph.resolution=%d")
+_HEAVE90 = ("motion.sway.amplitude=0", "motion.heave.omega_ratio=2.0", "motion.ramp.duration=1.54")
+
+
+def _heave90():
+    """Heave at twice omega_r (parametric resonance of mode 1) whose acceleration
+    amplitude is 90% of g, the effective-gravity limit of the validator."""
+    w = 2.0 * load_scene("lr1").omega_r
+    return _HEAVE90 + (f"motion.heave.amplitude={0.9 * 9.81 / w**2:.6g}",)
+
+
+def violent(resolutions=(6, 10), lr1_resolution=5, dam_resolution=40, scale=1.0, ratios=(1.231, 1.319)):
+    """The violent set of issue 15 (periods times `scale`, the dam break always
+    to T = 8: the tests run it shorter and coarser)."""
+    ins = tuple(Case(f"INSEAN omega/omega_r = {r}, h/dx = {n}", "sph", "insean",
+                     (f"motion.sway.omega_ratio={r}", f"sph.resolution={n}"), 12 * scale, violent=True)
+                for r in ratios for n in resolutions)
+    res = (f"sph.resolution={lr1_resolution}",)
+    return ins + (
+        Case("huge amplitude A/h = 3, omega/omega_r = 1", "sph", "lr1", _HUGE + res, 10 * scale, violent=True),
+        Case("roll 30 deg, omega/omega_r = 0.5", "sph", "lr1", _ROLL30 + res, 5 * scale, violent=True),
+        Case("heave at 90% of the effective-gravity limit, omega = 2 omega_r", "sph", "lr1", _heave90() + res,
+             5 * scale, violent=True),
+        Case(f"dam break to the far wall, T = t sqrt(2 g/a) = 8, block h/dx = {dam_resolution}",
+             "sph", "still", _DAM[:-1] + (_DAM[-1] % dam_resolution,), 0,
+             seconds=8 / math.sqrt(2 * 9.81 / _A), violent=True),
+    )
+
+
 LONG = (
     Case("huge amplitude A/h = 3, omega/omega_r = 1, c0 = 25 m/s", "sph", "lr1",
          _HUGE + _SPH + ("sph.sound_speed=25",), 10, "known failure"),
@@ -211,6 +266,8 @@ def markdown(outcomes) -> str:
     head = ("| case | solver | periods (s) | wall [s] | outcome | max abs(eta)/h | energy growth | "
             "eta RMS at 0.95 [m] | Mach | notes |\n|---|---|---|---|---|---|---|---|---|---|\n")
     rows = []
+    wild = [o for o in outcomes if o.case.violent]
+    outcomes = [o for o in outcomes if not o.case.violent]
     for o in outcomes:
         notes = [o.message] if o.message else []
         if o.flagged_at is not None:
@@ -221,6 +278,18 @@ def markdown(outcomes) -> str:
         rows.append(f"| {o.case.name} | {o.case.solver} | {o.periods:.3g} ({o.seconds:.4g}) | {o.wall:.1f} | "
                     f"{o.verdict} | {o.max_eta_over_h:.3g} | {o.energy_growth:.3g} | "
                     f"{o.probe_rms:.3g} | {f'{o.mach:.2g}' if o.case.solver == 'sph' else '-'} | {'; '.join(notes)} |")
+    table = head + "\n".join(rows) + "\n" if outcomes else ""
+    return table + ("\n" if table and wild else "") + (_violent_markdown(wild) if wild else "")
+
+
+def _violent_markdown(outcomes) -> str:
+    head = ("| case | time reached [s] (periods) | wall [s] | outcome | particles outside | safety-net uses | "
+            "smallest dt [s] | steps | largest Mach | energy excess | max abs(eta)/h | notes |\n"
+            "|---|---|---|---|---|---|---|---|---|---|---|---|\n")
+    rows = [f"| {o.case.name} | {o.seconds:.4g} ({o.periods:.3g}) | {o.wall:.1f} | {o.verdict} | {o.outside} | "
+            f"{o.reflections} | {o.dt_min:.3g} | {o.steps} | {o.mach:.3g} | {o.energy_excess:.2g} | "
+            f"{o.max_eta_over_h:.3g} | {o.message or ('mass exact' if o.mass_exact else 'mass CHANGED')} |"
+            for o in outcomes]
     return head + "\n".join(rows) + "\n"
 
 

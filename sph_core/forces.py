@@ -12,16 +12,19 @@ import numba as nb
 import numpy as np
 
 from sph_core.diffusion import psi_dot_grad
+from sph_core.shifting import LAMBDA_NEAR
 from sph_core.viscosity import pi_ij
 
 
 @nb.njit(cache=True, parallel=True)
 def fluid_rhs(nf, start, end, nbr, gx, gy, X, Y, U, V, R, P, VOL, GX, GY, FX, FY,
-              delta, eps, c0, alpha, rho0, drho, du, dv, PW):
+              delta, eps, c0, alpha, rho0, drho, du, dv, PW, tic, LAM):
     """Fill drho, du, dv of the fluid particles i < nf; FX, FY is the body force;
-    PW weights the pair pressure of each neighbour (1 for fluid, the wetness of
-    a ghost's mirror point, boundary.py), raised smoothly to 1 for a ghost that
-    particle i approaches faster than 0.01 c0 (walls resist impacts in full)."""
+    PW weights the pair pressure of each neighbour (1 for fluid and mirror
+    images, the wetness of a fixed ghost's mirror point, boundary.py), raised
+    smoothly to 1 for a ghost that particle i approaches faster than 0.01 c0
+    (walls resist impacts in full). With `tic`, tensile instability control
+    (sph_core.shifting): p_j - p_i where p_i < 0 inside the liquid (LAM = lambda)."""
     kd = delta * eps * c0
     kv = alpha * eps * c0 * rho0
     for i in nb.prange(nf):
@@ -31,6 +34,7 @@ def fluid_rhs(nf, start, end, nbr, gx, gy, X, Y, U, V, R, P, VOL, GX, GY, FX, FY
         py = 0.0
         qx = 0.0
         qy = 0.0
+        pi_sign = -1.0 if tic and P[i] < 0.0 and LAM[i] >= LAMBDA_NEAR else 1.0
         for k in range(start[i], end[i]):
             j = nbr[k]
             if j == i:
@@ -49,7 +53,7 @@ def fluid_rhs(nf, start, end, nbr, gx, gy, X, Y, U, V, R, P, VOL, GX, GY, FX, FY
             if pw < 1.0:  # a ghost that i approaches resists with up to its full pressure
                 approach = -(ux * rx + uy * ry) / (np.sqrt(r2) * 0.01 * c0)
                 pw += (1.0 - pw) * min(1.0, max(0.0, approach))
-            pij = (P[i] + P[j]) * pw
+            pij = (pi_sign * P[i] + P[j]) * pw
             px += pij * wx
             py += pij * wy
             vis = pi_ij(ux, uy, rx, ry, inv_r2)

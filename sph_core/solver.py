@@ -2,17 +2,25 @@
 co-simulation reads from it (probes, loads, diagnostics, snapshots).
 
 Stage order of one right-hand side: (1) EOS and volumes of the fluid, (2) cell
-list of the fluid (the ghosts' is sorted once: they are fixed in the tank
-frame), (3) ghosts from their mirror points (MLS, free slip,
-Neumann), (4) renormalization matrix and <grad rho>, (5) body force,
-(6) continuity with density diffusion and momentum with viscosity, (7) the
-short-range wall guard (boundary.add_wall_guard)."""
+list of the fluid, (3) the wall particles: mirror images of the fluid near the
+walls (sph_core.mirror, binned at every stage) or fixed ghosts from their
+mirror points (sph_core.boundary: MLS, free slip, Neumann; their cells sorted
+once), (4) renormalization matrix and <grad rho> (and the images' gradients),
+(5) body force, (6) continuity with density diffusion and momentum with
+viscosity, (7) with fixed ghosts only, the short-range wall guard.
+
+Time stepping: RK4 with the step sized at its start by the state
+(sph_core.timestep), the communication interval divided into equal steps so
+that it ends exactly on it; after each step the wall safety net
+(mirror.reflect_into_tank) puts back, and counts, any particle the step
+carried through a wall."""
 
 import numba as nb
 import numpy as np
 
 from motion.body_force import body_force
 from sph_core.boundary import add_wall_guard, update_ghosts
+from sph_core.mirror import image_gradients, make_images, reflect_into_tank
 from sph_core.config import SPHConfig
 from sph_core.forces import fluid_rhs
 from sph_core.free_surface import detect_free_surface
@@ -21,6 +29,8 @@ from sph_core.neighbours import CellGrid, NeighbourList
 from sph_core.particles import fluid_particles, ghost_particles, lattice
 from sph_core.probes import kernel_mass_table, liquid_loads, probe_elevations, probe_samples
 from sph_core.renormalization import renormalize
+from sph_core.shifting import apply_shift, shift_vectors
+from sph_core.timestep import internal_energy, power, stable_step
 
 
 class SPHFailure(RuntimeError):
@@ -71,50 +81,69 @@ def shepard(start, end, nbr, wij, field, VOL, out):
 
 class SPHSolver:
     def __init__(self, cfg: SPHConfig, probes_x=()):
+        if cfg.walls not in ("mirror", "ghosts"):
+            raise ValueError(f"walls must be 'mirror' or 'ghosts', got {cfg.walls!r}")
         self.cfg = cfg
+        self.mirror = cfg.walls == "mirror"
         self.lattice = lat = lattice(cfg)
         x, y, rho, self.mass = fluid_particles(cfg, lat)
-        gx, gy, self.mx, self.my, self.flip_x, self.flip_y, vol_ghost = ghost_particles(cfg, lat)
-        self.nf, self.ng = nf, ng = x.size, gx.size
+        self.nf = nf = x.size
+        pad = (lat.n_layers + 1) * lat.dx_y
+        box = (-pad, -pad, cfg.length + pad, cfg.height + pad, cfg.eps)
+        if self.mirror:
+            self.ng = ng = 3 * nf  # room for the images: at most three a particle (in a corner)
+            self.ni = 0            # images in use, set at every stage
+            self.src = np.zeros(nf + ng, dtype=np.int64)
+            self.FLX, self.FLY = (np.zeros(nf + ng, dtype=np.bool_) for _ in range(2))
+            self.FWX, self.FWY = np.zeros(nf + ng), np.zeros(nf + ng)
+            self.wall_grid = CellGrid(*box, ng)                            # images: binned at every stage
+        else:
+            gx, gy, self.mx, self.my, self.flip_x, self.flip_y, vol_ghost = ghost_particles(cfg, lat)
+            self.ng = ng = gx.size
+            self.wall_grid = CellGrid(*box, ng).bin(gx, gy, offset=nf)     # ghosts: fixed in the tank frame
+            self.kappa_mirror = kernel_mass_table(self.mx, self.my, cfg.length, cfg.height, cfg.eps)
+            self.wall_x, self.wall_y = 0.5 * (gx + self.mx), 0.5 * (gy + self.my)
+            self.FXW, self.FYW = np.zeros(ng), np.zeros(ng)
+            self._zeros_g = np.zeros(ng)
+            self.nl_mirror = NeighbourList(ng, cfg.eps)
         n = nf + ng
         self.S = np.zeros((5, nf))
         self.S[0], self.S[1], self.S[4] = x, y, rho
         self.D = np.zeros((5, nf))
         self.X, self.Y = np.zeros(n), np.zeros(n)
-        self.X[nf:], self.Y[nf:] = gx, gy
         self.U, self.V, self.R, self.P = (np.zeros(n) for _ in range(4))
-        self.VOL = np.full(n, vol_ghost)  # fluid entries are m/rho, set at every stage
-        self.kappa_mirror = kernel_mass_table(self.mx, self.my, cfg.length, cfg.height, cfg.eps)
+        self.VOL = np.zeros(n)  # m/rho, set at every stage (fixed ghosts: the lattice volume)
+        if not self.mirror:
+            self.X[nf:], self.Y[nf:], self.VOL[nf:] = gx, gy, vol_ghost
         self.GX, self.GY = np.zeros(n), np.zeros(n)
-        self.PW = np.ones(n)  # pressure weight: 1 for fluid, mirror wetness for ghosts
+        self.PW = np.ones(n)  # pressure weight: 1 for fluid and images, mirror wetness for fixed ghosts
         self.FX, self.FY = np.zeros(nf), np.zeros(nf)
-        self.wall_x, self.wall_y = 0.5 * (gx + self.mx), 0.5 * (gy + self.my)
-        self.FXW, self.FYW = np.zeros(ng), np.zeros(ng)
-        self._zeros_g = np.zeros(ng)
         self.LAM, self.L11, self.L12, self.L21, self.L22 = (np.zeros(nf) for _ in range(5))
-        pad = (lat.n_layers + 1) * lat.dx_y
-        box = (-pad, -pad, cfg.length + pad, cfg.height + pad, cfg.eps)
+        self.DRX, self.DRY = np.zeros(nf), np.zeros(nf)  # particle shifts (sph.shifting)
         self.grid = CellGrid(*box, nf)                                  # fluid: sorted at every stage
-        self.wall_grid = CellGrid(*box, ng).bin(gx, gy, offset=nf)     # ghosts: fixed in the tank frame
         self.nl_fluid = NeighbourList(nf, cfg.eps, gradients=True)
-        self.nl_mirror = NeighbourList(ng, cfg.eps)
         self.probes_x = np.asarray(probes_x, dtype=float)
         self.qx, self.qy, self.kappa, self.n_per_probe = probe_samples(
             self.probes_x, cfg.length, cfg.height, lat.dx_y, cfg.eps)
         self.nl_probe = NeighbourList(self.qx.size, cfg.eps)
         self.c0 = cfg.sound_speed
-        self.dt = cfg.time_step
+        self.dt = cfg.time_step  # the largest step (liquid at rest); each step is sized by the state
         self.rk = RK4(self.S.shape)
         self.kin = np.zeros(9)
         self.t = 0.0
         self.steps = 0
         self.settle_steps = 0
-        self.pairs = 0  # neighbour pairs evaluated, for throughput figures
+        self.pairs = 0         # neighbour pairs evaluated, for throughput figures
+        self.dt_min = self.dt  # smallest step taken
+        self.dt_last = self.dt
+        self.reflections = 0   # uses of the wall safety net
+        self.work = 0.0        # [J] work of the body force on the liquid since t = 0
         self._observed = -1  # step count at which stages (1)-(4) last ran on self.S
         self._set_wall_force()
         if cfg.settle > 0.0:
             self.settle(cfg.settle)
         self._potential0 = self._potential()
+        self._energy0 = self._stored_energy()
 
     def settle(self, duration: float) -> None:
         """Relax the initial layer at rest (gravity only) for `duration` seconds,
@@ -126,6 +155,8 @@ class SPHSolver:
         damp = np.exp(-self.dt / (duration / 10.0))
         for _ in range(n):
             self.rk.step(self.S, self.dt, self.rhs)
+            if self.mirror:
+                reflect_into_tank(self.S, self.cfg.length, self.cfg.height)
             self.S[2:4] *= damp
         self.S[2:4] = 0.0
         self.settle_steps = n
@@ -134,50 +165,88 @@ class SPHSolver:
     # --- right-hand side -------------------------------------------------
     def _set_wall_force(self):
         c = self.cfg
-        body_force(self.kin, self.wall_x, self.wall_y, self._zeros_g, self._zeros_g, c.axis[0], c.axis[1],
-                   c.g, c.with_roll, self.FXW, self.FYW)
+        if not self.mirror:  # the images take theirs at every stage
+            body_force(self.kin, self.wall_x, self.wall_y, self._zeros_g, self._zeros_g, c.axis[0], c.axis[1],
+                       c.g, c.with_roll, self.FXW, self.FYW)
 
     def _prepare(self, s):
-        """Stages (1)-(4): fluid EOS, cells, ghosts, renormalization at state s."""
+        """Stages (1)-(4): fluid EOS, cells, wall particles, renormalization at state s."""
         c, nf = self.cfg, self.nf
         _load_fluid(s, self.mass, nf, c.density, self.c0, self.X, self.Y, self.U, self.V, self.R, self.P, self.VOL)
         self.grid.bin(s[0], s[1])
-        m = self.nl_mirror.build(self.mx, self.my, self.X, self.Y, self.grid)
-        update_ghosts(nf, self.mx, self.my, self.flip_x, self.flip_y, self.kappa_mirror, m.start, m.end, m.nbr, m.w,
-                      self.X, self.Y, self.U, self.V, self.R, self.P, self.VOL, self.GX, self.GY, self.FXW, self.FYW,
-                      c.density, self.c0, self.PW)
+        if self.mirror:
+            self.ni = ni = make_images(nf, c.length, c.height, 2.0 * c.eps, self.X, self.Y, self.U, self.V, self.R,
+                                       self.P, self.VOL, self.mass, self.kin, c.axis[0], c.axis[1], c.g,
+                                       c.with_roll, c.density, self.c0, self.src, self.FLX, self.FLY,
+                                       self.FWX, self.FWY)
+            self.wall_grid.bin(self.X[nf:nf + ni], self.Y[nf:nf + ni], offset=nf)
+        else:
+            m = self.nl_mirror.build(self.mx, self.my, self.X, self.Y, self.grid)
+            update_ghosts(nf, self.mx, self.my, self.flip_x, self.flip_y, self.kappa_mirror, m.start, m.end, m.nbr,
+                          m.w, self.X, self.Y, self.U, self.V, self.R, self.P, self.VOL, self.GX, self.GY,
+                          self.FXW, self.FYW, c.density, self.c0, self.PW)
+            self.pairs += m.pairs
         f = self.nl_fluid.build(self.X[:nf], self.Y[:nf], self.X, self.Y, self.grid, self.wall_grid)
         renormalize(nf, f.start, f.end, f.nbr, f.gx, f.gy, self.X, self.Y, self.R, self.VOL, self.GX, self.GY,
                     self.LAM, self.L11, self.L12, self.L21, self.L22)
-        self.pairs += m.pairs + 2 * f.pairs
+        if self.mirror:
+            image_gradients(nf, self.ni, self.src, self.FLX, self.FLY, self.FWX, self.FWY, self.R, self.c0,
+                            self.GX, self.GY)
+        self.pairs += 2 * f.pairs
 
     def rhs(self, s, d):
-        """d = dS/dt at state s (stages (1)-(6))."""
+        """d = dS/dt at state s (stages (1)-(6)); returns the power of the body
+        force on the liquid [W] (for the energy balance)."""
         c, nf = self.cfg, self.nf
         self._prepare(s)
         body_force(self.kin, s[0], s[1], s[2], s[3], c.axis[0], c.axis[1], c.g, c.with_roll, self.FX, self.FY)
         f = self.nl_fluid
         fluid_rhs(nf, f.start, f.end, f.nbr, f.gx, f.gy, self.X, self.Y, self.U, self.V, self.R, self.P, self.VOL,
                   self.GX, self.GY, self.FX, self.FY, c.delta, c.eps, self.c0, c.alpha, c.density,
-                  d[4], d[2], d[3], self.PW)
-        add_wall_guard(nf, s[0], s[1], c.length, c.height, self.lattice.dx_y, self.c0, d[2], d[3])
+                  d[4], d[2], d[3], self.PW, c.shifting, self.LAM)
+        if not self.mirror:
+            add_wall_guard(nf, s[0], s[1], c.length, c.height, self.lattice.dx_y, self.c0, d[2], d[3])
         d[0, :] = s[2]
         d[1, :] = s[3]
+        return c.breadth * power(self.mass, s, self.FX, self.FY)
 
     # --- time stepping ---------------------------------------------------
     def advance(self, t: float, dt: float, kin) -> None:
-        """Advance from t to t + dt with the kinematics kin (at t) held, in
-        n = ceil(dt/dt_sph) equal RK4 steps. Raises SPHFailure (state kept)."""
+        """Advance from t to t + dt with the kinematics kin (at t) held, in RK4
+        steps each sized at its start by the state (timestep.stable_step) and
+        shortened so that the interval is divided evenly: the last one ends
+        exactly on t + dt. Raises SPHFailure (state kept)."""
         self.kin[:] = kin
         self._set_wall_force()
-        n = max(1, int(np.ceil(dt / self.dt - 1e-9)))
-        h = dt / n
-        for k in range(n):
-            self.rk.step(self.S, h, self.rhs)
+        c = self.cfg
+        done = 0.0
+        last = False
+
+        def size(k1):
+            nonlocal last
+            remaining = dt - done
+            h_max, u_max = stable_step(self.S, k1, c.eps, self.c0, c.nu_sph, c.cfl)
+            if c.shifting:  # from the lists of the step's start (stage 1)
+                f = self.nl_fluid
+                shift_vectors(self.nf, f.start, f.end, f.nbr, f.gx, f.gy, self.X, self.Y, self.VOL, self.LAM,
+                              self.L11, self.L12, self.L21, self.L22, c.eps, self.lattice.dx_y, c.cfl,
+                              u_max / self.c0, self.DRX, self.DRY)
+            n = max(1, int(np.ceil(remaining / h_max - 1e-9)))
+            last = n == 1
+            return remaining if last else remaining / n
+
+        while not last:
+            h, work = self.rk.step(self.S, 0.0, self.rhs, size)
+            if c.shifting:
+                apply_shift(self.S, self.DRX, self.DRY, self.GX, self.GY)
+            done += h
+            self.work += work
             self.steps += 1
-            outside, first, bad = _check_state(self.S, self.cfg.length, self.cfg.height)
+            self.dt_min, self.dt_last = min(self.dt_min, h), h
+            self.reflections += reflect_into_tank(self.S, c.length, c.height)
+            outside, first, bad = _check_state(self.S, c.length, c.height)
             if bad or outside:
-                self.t = t + (k + 1) * h
+                self.t = t + done
                 where = ("" if first < 0 else
                          f"; first particle {first} at ({self.S[0, first]:.5g}, {self.S[1, first]:.5g}) m")
                 raise SPHFailure(f"at t = {self.t:.6g} s: {outside} particle(s) outside the tank, "
@@ -189,7 +258,8 @@ class SPHSolver:
         rho], held kinematics, time and counters. Everything else is rebuilt
         from these at each stage, so restore() makes later steps repeat bit for bit."""
         return {"S": self.S.copy(), "kin": self.kin.copy(), "t": self.t, "steps": self.steps,
-                "settle_steps": self.settle_steps, "pairs": self.pairs}
+                "settle_steps": self.settle_steps, "pairs": self.pairs, "dt_min": self.dt_min,
+                "dt_last": self.dt_last, "reflections": self.reflections, "work": self.work}
 
     def restore(self, state: dict) -> None:
         if np.shape(state["S"]) != self.S.shape:
@@ -197,7 +267,9 @@ class SPHSolver:
         self.S[:] = state["S"]
         self.kin[:] = state["kin"]
         self.t = float(state["t"])
-        self.steps, self.settle_steps, self.pairs = (int(state[k]) for k in ("steps", "settle_steps", "pairs"))
+        self.steps, self.settle_steps, self.pairs, self.reflections = (
+            int(state[k]) for k in ("steps", "settle_steps", "pairs", "reflections"))
+        self.dt_min, self.dt_last, self.work = (float(state[k]) for k in ("dt_min", "dt_last", "work"))
         self._set_wall_force()
         self._observed = -1
 
@@ -249,13 +321,24 @@ class SPHSolver:
         """Potential energy D sum m g y [J] of the liquid in the tank frame (gravity g only)."""
         return float(self.cfg.breadth * self.cfg.g * np.sum(self.mass * self.S[1]))
 
-    def diagnostics(self) -> dict:
+    def _stored_energy(self) -> float:
+        """Kinetic (tank frame) plus compression energy of the liquid [J]."""
         s, c = self.S, self.cfg
-        return {"particles": self.nf, "ghosts": self.ng, "dt": self.dt, "steps": self.steps,
+        return float(c.breadth * (0.5 * np.sum(self.mass * (s[2] ** 2 + s[3] ** 2))
+                                  + internal_energy(self.mass, s[4], c.density, self.c0)))
+
+    def diagnostics(self) -> dict:
+        """State figures; energy_excess [J] = stored energy gained minus the
+        body force's work since t = 0 (the viscosity and the walls can only
+        take energy: > 0 is energy the scheme made)."""
+        s, c = self.S, self.cfg
+        return {"particles": self.nf, "ghosts": self.ni if self.mirror else self.ng, "dt": self.dt_last,
+                "dt_min": self.dt_min, "steps": self.steps, "reflections": self.reflections,
+                "work": self.work, "energy_excess": self._stored_energy() - self._energy0 - self.work,
                 "rho_min": float(s[4].min()), "rho_max": float(s[4].max()),
                 "kinetic_energy": float(0.5 * c.breadth * np.sum(self.mass * (s[2] ** 2 + s[3] ** 2))),
                 "potential_energy": self._potential() - self._potential0,
-                "mach": float(np.sqrt(np.max(s[2] ** 2 + s[3] ** 2)) / self.c0),  # WCSPH assumes < 0.1
+                "mach": float(np.sqrt(np.max(s[2] ** 2 + s[3] ** 2)) / self.c0),
                 "mass": float(c.breadth * self.mass.sum())}
 
     def snapshot(self) -> dict:

@@ -33,6 +33,7 @@ def instance(fmus, name, params):
     ("SPHSloshing", "cfl", 5.0, "(0, 2]"),
     ("SPHSloshing", "resolution", 1.0, "[2, 400]"),
     ("SPHSloshing", "gravity_bound", 0.0, "> 0"),
+    ("SPHSloshing", "walls", "dummy", "mirror"),
 ])
 def test_out_of_range_parameter_set_by_a_host(fmus, fmu, param, value, allowed):
     """The FMU logs the parameter and its range at fmi2Error in

@@ -68,6 +68,8 @@ BAD = [
     (["sph.sound_speed=-1"], "sph.sound_speed", "[0, inf)"),
     (["sph.snapshot_interval=-0.1"], "sph.snapshot_interval", "[0, inf)"),
     (["sph.settle=-0.1"], "sph.settle", "[0, inf)"),
+    (["sph.walls='dummy'"], "sph.walls", "ghosts"),
+    (["sph.shifting=1"], "sph.shifting", "true or false"),
     (["probes.x_over_L=[1.5]"], "probes.x_over_L", "[0, 1]"),
     (["output.plots=3"], "output.plots", "true or false"),
 ]

@@ -68,14 +68,14 @@ def test_density_diffusion_vanishes_for_a_linear_density():
     z = np.zeros(n)
     drho, du, dv = np.zeros(n), np.zeros(n), np.zeros(n)
     fluid_rhs(n, nl.start, nl.end, nl.nbr, nl.gx, nl.gy, x, y, z, z, rho, c0**2 * (rho - 1000), vol, o["GX"], o["GY"],
-              z, z, 0.1, eps, c0, 0.0, 1000.0, drho, du, dv, np.ones(n))
+              z, z, 0.1, eps, c0, 0.0, 1000.0, drho, du, dv, np.ones(n), False, o["LAM"])
     scale = 0.1 * eps * c0 * np.hypot(3.0, 7.0) / eps
     assert np.abs(drho).max() < 1e-9 * scale
     # and it is not zero for a density bump: the term really diffuses
     bump = rho + 5.0 * np.exp(-((x - 0.12) ** 2 + (y - 0.12) ** 2) / 0.02**2)
     nl, o = neighbour_sums(x, y, bump, vol, eps)
     fluid_rhs(n, nl.start, nl.end, nl.nbr, nl.gx, nl.gy, x, y, z, z, bump, c0**2 * (bump - 1000), vol, o["GX"], o["GY"],
-              z, z, 0.1, eps, c0, 0.0, 1000.0, drho, du, dv, np.ones(n))
+              z, z, 0.1, eps, c0, 0.0, 1000.0, drho, du, dv, np.ones(n), False, o["LAM"])
     assert drho[np.argmax(bump)] < -1.0
 
 
@@ -91,3 +91,51 @@ def test_mass_is_exact_and_particles_are_kept():
         s.advance(k * s.dt, s.dt, kin)
     assert s.S.shape[1] == m0.size and np.array_equal(s.mass, m0)
     assert s.diagnostics()["mass"] == pytest.approx(cfg.breadth * m0.sum(), rel=1e-15)
+
+
+def test_wall_safety_net_puts_particles_back_and_counts_them():
+    """mirror.reflect_into_tank: a particle past a wall is reflected inside with
+    its normal velocity pointing inwards (past a corner: both), counted once
+    per wall crossed; particles inside are untouched."""
+    from sph_core.mirror import reflect_into_tank
+
+    s = np.array([[-0.01, 0.5, 1.02, 1.01], [0.1, 0.1, 0.2, -0.02], [-1.0, 0.3, 2.0, 1.0],
+                  [0.5, 0.1, 0.0, -3.0], [1000.0] * 4])
+    inside = s[:, 1].copy()
+    assert reflect_into_tank(s, 1.0, 0.5) == 4  # left; right; right and bottom
+    assert np.allclose(s[:2, 0], [0.01, 0.1]) and s[2, 0] == 1.0
+    assert np.array_equal(s[:, 1], inside)
+    assert np.allclose(s[:2, 2], [0.98, 0.2]) and s[2, 2] == -2.0
+    assert np.allclose(s[:2, 3], [0.99, 0.02]) and s[2, 3] == -1.0 and s[3, 3] == 3.0
+
+
+def test_steps_are_sized_by_the_flow_and_land_on_the_interval():
+    """timestep.stable_step: a uniform flow |u| = c0 halves the acoustic step
+    cfl eps/(c0 + |u|); advance() divides an interval evenly and ends exactly
+    on it, counting its steps and the smallest one."""
+    from sph_core.timestep import stable_step
+
+    cfg = SPHConfig(length=0.4, height=0.2, depth=0.05, breadth=0.1, resolution=8, nu_sph=0.0)
+    s = SPHSolver(cfg)
+    at_rest, _ = stable_step(s.S, np.zeros_like(s.S), cfg.eps, s.c0, 0.0, cfg.cfl)
+    moving = s.S.copy()
+    moving[2] = s.c0
+    fast, umax = stable_step(moving, np.zeros_like(s.S), cfg.eps, s.c0, 0.0, cfg.cfl)
+    assert at_rest == pytest.approx(cfg.cfl * cfg.eps / s.c0, rel=1e-14) and fast == pytest.approx(at_rest / 2)
+    assert umax == s.c0
+    kin = np.zeros(9)
+    kin[2] = 3.0
+    s.advance(0.0, 7.3 * s.dt, kin)
+    assert s.t == 7.3 * s.dt and s.steps >= 8 and s.dt_min <= 7.3 * s.dt / 8
+
+
+def test_compression_energy_is_the_integral_of_p_over_rho_squared():
+    """timestep.internal_energy: sum m c0^2 (ln(rho/rho0) + rho0/rho - 1) against a
+    quadrature of int p/rho^2 drho for p = c0^2 (rho - rho0) (II.1), 1e-10."""
+    from scipy.integrate import quad
+
+    from sph_core.timestep import internal_energy
+
+    rho, m, c0 = np.array([990.0, 1000.0, 1013.0]), np.array([1.0, 2.0, 0.5]), 12.0
+    e = sum(mi * quad(lambda r: c0**2 * (r - 1000.0) / r**2, 1000.0, ri)[0] for mi, ri in zip(m, rho))
+    assert internal_energy(m, rho, 1000.0, c0) == pytest.approx(e, rel=1e-10)

@@ -4,7 +4,7 @@ settings; README "Stability at the extremes" holds its table
 
 import pytest
 
-from slosh.stability import QUICK, markdown, run_case
+from slosh.stability import EXCESS_LIMIT, QUICK, markdown, run_case, violent
 
 pytestmark = pytest.mark.slow
 
@@ -46,3 +46,31 @@ def test_tiny_forcing_adds_no_noise_to_sph(outcomes):
     rest = outcomes[("at rest (noise floor of the line above)", "sph")]
     print(f"MEASURED SPH probe RMS forced {tiny.probe_rms:.3g} m, at rest {rest.probe_rms:.3g} m")
     assert tiny.probe_rms < 1.2 * rest.probe_rms
+
+
+@pytest.fixture(scope="module")
+def violent_outcomes():
+    """The violent set (issue 15) at resolutions the suite affords: INSEAN at
+    omega/omega_r = 1.231, h/dx = 4 for 4 periods (the first breaking bores), the lr1 extremes at
+    h/dx = 4 for a third of their periods, the dam break at block h/dx = 20
+    to T = 8 (its impact on the far wall and the run-up)."""
+    cases = violent(resolutions=(4,), lr1_resolution=4, dam_resolution=20, scale=1 / 3, ratios=(1.231,))
+    out = [run_case(c) for c in cases]
+    print("\nMEASURED violent set\n" + markdown(out))
+    return out
+
+
+def test_violent_set_stays_in_the_tank_with_exact_mass_and_no_energy_made(violent_outcomes):
+    """Each violent case runs to its end at the default sound speed: no
+    particle outside, mass bitwise unchanged, every value finite, and the
+    energy the scheme makes (stored energy gained beyond the body force's
+    work) below EXCESS_LIMIT = 5% of the liquid's potential energy M g h/2:
+    the viscosity and the walls may only take energy; the 5% covers the
+    slow rise of the SPH surface at the fixed ghosts (README, Known
+    limitations: 0.05% of h per second at rest, faster under heave), which
+    lifts the liquid with no work done on it. The Mach number is reported,
+    not judged here (README, Known limitations)."""
+    for o in violent_outcomes:
+        assert o.completed and o.finite and o.outside == 0 and o.mass_exact, markdown([o])
+        assert o.periods >= 0.999 * o.case.periods, markdown([o])
+        assert o.energy_excess < EXCESS_LIMIT, markdown([o])
