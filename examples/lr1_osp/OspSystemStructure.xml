@@ -132,6 +132,12 @@
         <InitialValue variable="gravity_bound">
           <Real value="9.826928009276626"/>
         </InitialValue>
+        <InitialValue variable="walls">
+          <String value="ghosts"/>
+        </InitialValue>
+        <InitialValue variable="shifting">
+          <Integer value="0"/>
+        </InitialValue>
         <InitialValue variable="with_roll">
           <Integer value="0"/>
         </InitialValue>
