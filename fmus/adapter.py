@@ -5,9 +5,17 @@ pythonfmu turns an exception escaping a callback into fmi2Fatal and drops the
 instance, so every callback that can fail goes through `guarded`: the error
 is logged at fmi2Error and do_step answers False, which the FMI layer returns
 as fmi2Discard. An instance whose parameters were refused at
-exitInitializationMode keeps refusing every step, with the same message."""
+exitInitializationMode keeps refusing every step, with the same message.
+exitInitializationMode itself answers fmi2OK: pythonfmu 0.7 can answer only
+fmi2OK or fmi2Fatal there, and libcosim aborts its process on fmi2Fatal
+(measured). pythonfmu forwards log messages only to a host that turned
+logging on, so every error is also written as one line on stderr (the
+host's), unless the host collects the log itself and says so by setting
+SLOSH_FMU_ECHO=0 (fmus.slave does)."""
 
 import math
+import os
+import sys
 import traceback
 
 import numpy as np
@@ -73,7 +81,11 @@ def parameter_values(slave, specs) -> dict:
 
 
 def log_error(slave, message):
+    """At fmi2Error in the FMU log, and on stderr (see the module's docstring)."""
     slave.log(message, Fmi2Status.error)
+    if os.environ.get("SLOSH_FMU_ECHO", "1") != "0":
+        print(f"{type(slave).__name__} '{slave.instance_name}': error: {message.splitlines()[0]}",
+              file=sys.stderr, flush=True)
 
 
 def guarded(slave, what, fn, *args):

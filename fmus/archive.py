@@ -55,3 +55,14 @@ def write_atomic(path, data: bytes) -> None:
         f.flush()
         os.fsync(f.fileno())
     os.replace(tmp, path)
+
+
+def flatten(d: dict, prefix="") -> dict:
+    """Nested dict -> {'a.b.c': value}."""
+    out = {}
+    for key, value in d.items():
+        if isinstance(value, dict):
+            out.update(flatten(value, f"{prefix}{key}."))
+        else:
+            out[prefix + key] = value
+    return out

@@ -4,7 +4,13 @@ Amplitude: half the peak-to-peak range in the window [m]. Phase: from a
 least-squares fit of a cos(w t) + b sin(w t) + c at the forcing frequency w,
 reported in forcing periods (b's phase minus a's, wrapped to [-0.5, 0.5)).
 RMS difference: sqrt(mean((b - a)^2)) over the window [m], on the common
-time samples of the co-simulation."""
+time samples of the co-simulation.
+
+Window: the second half of the valid part of the run, moved to start at the
+end of the ramp when the ramp ends before the last quarter of that part
+(`window_after_ramp` says whether it does). The valid part ends before the
+first solver's flag (fmus.master.Flag): no sample at or after a flag is
+compared."""
 
 import itertools
 
@@ -12,11 +18,21 @@ import numpy as np
 
 
 def analysis_window(scene, t_last):
-    """[start, end] of the comparison: the second half of the run, and after the
-    ramp when the ramp ends before the last quarter."""
+    """[start, end] of the comparison: the second half of [0, t_last], and
+    after the ramp when the ramp ends before the last quarter."""
     ramp_end = scene.motion.ramp_start + scene.motion.ramp_duration
     start = max(ramp_end, 0.5 * t_last) if ramp_end < 0.75 * t_last else 0.5 * t_last
     return float(start), float(t_last)
+
+
+def valid_end(result) -> float:
+    """Time [s] of the last row before the first flag of any solver (the last row if none)."""
+    t = result.time
+    if not t.size:
+        return 0.0
+    first = min((f.time for f in result.flags), default=np.inf)
+    before = t[t < first - 1e-9]
+    return float(before[-1]) if before.size else 0.0
 
 
 def forcing_omega(scene):
@@ -57,12 +73,16 @@ def compare_pair(t, a, b, omega=None):
 
 def compare_run(scene, result, probes=("eta_095", "eta_099", "eta_100")) -> dict:
     t = result.time
-    w0, w1 = analysis_window(scene, float(t[-1]) if t.size else 0.0)
+    w0, w1 = analysis_window(scene, valid_end(result))
     sel = (t >= w0) & (t <= w1)
     omega = forcing_omega(scene)
     solvers = [s for s in scene.run.solvers if f"{s}.{probes[0]}" in result.columns]
+    ramp_end = scene.motion.ramp_start + scene.motion.ramp_duration
     report = {"scene": scene.name, "completed": result.completed, "message": result.message,
-              "window_s": [w0, w1], "forcing_omega_rad_s": omega, "probes": {}, "pairs": []}
+              "flags": {f.solver: {"invalid_at_s": f.time, "reason": f.reason, "action": f.action}
+                        for f in result.flags},
+              "window_s": [w0, w1], "window_after_ramp": bool(w0 >= ramp_end - 1e-9),
+              "forcing_omega_rad_s": omega, "probes": {}, "pairs": []}
     if sel.sum() < 2:
         return report
     ts = t[sel]

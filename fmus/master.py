@@ -12,18 +12,30 @@ Every output is recorded at each t_k and written to signals.csv as it goes.
 Every run.checkpoint_interval seconds, and when asked to stop (SIGINT or
 SIGTERM in the CLI), the serialized FMU states are written to checkpoint.npz
 beside signals.csv (fmus.archive); `resume=True` continues from it to the same result as an
-uninterrupted run. A step refused by an FMU (Discard, Error) ends the run
-cleanly: what was recorded so far stays on disk and the reason is returned."""
+uninterrupted run.
+
+Invalid states (run.on_invalid). When a solver's `valid` output goes false, or
+the solver refuses a step, the master says so at once (one line: solver,
+time, the FMU's reason) and records a Flag; then, by run.on_invalid:
+- "stop" (default): that solver is not stepped again and its outputs are
+  written as NaN from the flag on (`valid` = 0); the run goes on while
+  another solver is running, and ends when none is;
+- "mask": the solver goes on, its outputs are written as NaN from the flag on
+  (`valid` keeps reporting);
+- "continue": the solver goes on and its outputs are written as they come.
+A solver that refuses a step is stopped whatever the setting, and a
+refusal by TankMotion ends the run; what was recorded stays on disk."""
 
 import csv
 import json
 import os
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-from fmus.archive import pack, unpack, write_atomic
+from fmus.archive import flatten, pack, unpack, write_atomic
 from fmus.parameters import KINEMATICS, modal_values, motion_values, sph_values
 from fmus.progress import Progress
 from fmus.slave import FmuStepRefused, Slave
@@ -35,12 +47,40 @@ CHECKPOINT = "checkpoint.npz"
 
 
 @dataclass
+class Flag:
+    """A solver left its range (or refused a step) at `time` [s]; `action`:
+    "stopped", "masked" or "continued"."""
+    solver: str
+    time: float
+    reason: str
+    action: str
+
+    def line(self) -> str:
+        what = {"stopped": "stopped there", "masked": "its outputs are NaN from here on",
+                "continued": "continuing (run.on_invalid = 'continue')"}[self.action]
+        return f"{self.solver} invalid at t = {self.time:.6g} s: {self.reason}; {what}"
+
+
+ACTIONS = {"stop": "stopped", "mask": "masked", "continue": "continued"}
+
+
+@dataclass
 class RunResult:
     columns: list
     rows: list = field(default_factory=list)
     completed: bool = True
     message: str = "completed"
     resumed_at: float = None  # time [s] the run was resumed from, if it was
+    flags: list = field(default_factory=list)  # Flag per solver that went invalid, in order
+    output_error: str = None                   # why writing signals.csv or checkpoint.npz failed, if it did
+
+    def flag(self, solver: str):
+        return next((f for f in self.flags if f.solver == solver), None)
+
+    @property
+    def stopped(self) -> list:
+        """Solvers that did not run to the end (stopped by a flag or a refused step)."""
+        return [f.solver for f in self.flags if f.action == "stopped"]
 
     def array(self) -> np.ndarray:
         return np.array(self.rows, dtype=float).reshape(-1, len(self.columns))
@@ -63,38 +103,29 @@ def check_solvers_available(solvers):
         raise ValueError(f"solver(s) {missing} not available in this version; available: {sorted(SOLVER_FMUS)}")
 
 
-def _flatten(d: dict, prefix="") -> dict:
-    out = {}
-    for key, value in d.items():
-        if isinstance(value, dict):
-            out.update(_flatten(value, f"{prefix}{key}."))
-        else:
-            out[prefix + key] = value
-    return out
-
-
 def _scene_key(scene) -> str:
     return json.dumps(scene.to_dict(), sort_keys=True, default=str)
 
 
-def write_checkpoint(path: Path, scene, k: int, slaves) -> None:
-    """FMU states at t_k (rows 0..k-1 written), written atomically (fmus.archive)."""
+def write_checkpoint(path: Path, scene, k: int, slaves, flags=()) -> None:
+    """FMU states at t_k (rows 0..k-1 written) and the flags so far, written atomically (fmus.archive)."""
     blobs = {name: np.frombuffer(sl.save_state(), dtype=np.uint8) for name, sl, _ in slaves}
-    write_atomic(path, pack({"k": k, "scene": _scene_key(scene), "fmu": blobs}))
+    write_atomic(path, pack({"k": k, "scene": _scene_key(scene), "fmu": blobs,
+                             "flags": [vars(f) for f in flags]}))
 
 
 def read_checkpoint(path: Path, scene):
-    """(k, {instance: state bytes}) of a checkpoint written for this scene."""
+    """(k, {instance: state bytes}, [Flag]) of a checkpoint written for this scene."""
     if not path.is_file():
         raise ResumeError(f"no {path.name} in {path.parent} to resume from (a completed run removes it)")
     meta = unpack(path.read_bytes())
     blobs = {name: b.tobytes() for name, b in meta["fmu"].items()}
     if meta["scene"] != _scene_key(scene):
-        old, new = _flatten(json.loads(meta["scene"])), _flatten(json.loads(_scene_key(scene)))
+        old, new = flatten(json.loads(meta["scene"])), flatten(json.loads(_scene_key(scene)))
         diff = sorted(k for k in set(old) | set(new) if old.get(k) != new.get(k))
         raise ResumeError(f"the checkpoint in {path.parent} was written for another scene; "
                           f"it differs in {', '.join(diff)}")
-    return meta["k"], blobs
+    return meta["k"], blobs, [Flag(**f) for f in meta.get("flags", [])]
 
 
 def _reopen_signals(path: Path, columns, k: int):
@@ -114,11 +145,12 @@ def _reopen_signals(path: Path, columns, k: int):
 
 
 def cosimulate(scene, fmu_paths: dict, signals_csv=None, t_end=None, progress=None, flush_every=200,
-               snapshot_dir="", resume=False, should_stop=None) -> RunResult:
+               snapshot_dir="", resume=False, should_stop=None, notify=None) -> RunResult:
     """Run the scene through the FMUs (fmu_paths: FMU name -> file); write every
     output to signals_csv as it goes (column `time`, then `<instance>.<variable>`).
     Checkpoints (and resume) need signals_csv: checkpoint.npz lies beside it.
-    should_stop() is polled after every communication step."""
+    should_stop() is polled after every communication step; notify(line) gets
+    each flag's line at once (default: printed on stderr)."""
     check_solvers_available(scene.run.solvers)
     t0, t_end = 0.0, scene.run.t_end if t_end is None else t_end
     dt, coupling, interval = scene.run.comm_step, scene.run.coupling, scene.run.checkpoint_interval
@@ -126,17 +158,18 @@ def cosimulate(scene, fmu_paths: dict, signals_csv=None, t_end=None, progress=No
     ckpt = Path(signals_csv).with_name(CHECKPOINT) if signals_csv else None
     if resume and ckpt is None:
         raise ResumeError("resuming needs the folder of the interrupted run (signals_csv)")
-    k_start, blobs = read_checkpoint(ckpt, scene) if resume else (0, None)
+    k_start, blobs, flags = read_checkpoint(ckpt, scene) if resume else (0, None, [])
     slaves = [("motion", Slave(fmu_paths["TankMotion"], "motion"), motion_values(scene))]
     for s in scene.run.solvers:
         fmu_name, values = SOLVER_FMUS[s]
         slaves.append((s, Slave(fmu_paths[fmu_name], s), values(scene, snapshot_dir)))
     motion = slaves[0][1]
-    solvers = [sl for _, sl, _ in slaves[1:]]
     columns = ["time"] + [f"{name}.{v}" for name, sl, _ in slaves for v in sl.outputs]
-    result = RunResult(columns)
+    result = RunResult(columns, flags=flags)
     out = None
     progress = progress or Progress(t_end)
+    guard = Validity(result, {name: sl for name, sl, _ in slaves[1:]}, ACTIONS[scene.run.on_invalid],
+                     notify or progress.note)
     try:
         for name, sl, params in slaves:
             sl.initialize(t0, t_end, params)
@@ -153,7 +186,7 @@ def cosimulate(scene, fmu_paths: dict, signals_csv=None, t_end=None, progress=No
 
         def feed_solvers():
             kin = dict(zip(KINEMATICS, motion.get(KINEMATICS)))
-            for sl in solvers:
+            for sl in guard.running():
                 sl.set(kin)
 
         for k in range(k_start, n_steps + 1):
@@ -161,7 +194,7 @@ def cosimulate(scene, fmu_paths: dict, signals_csv=None, t_end=None, progress=No
             stop = k > k_start and should_stop is not None and should_stop()
             if ckpt is not None and k > k_start and (stop or t >= next_ckpt - 1e-9 * dt):
                 out.flush()
-                write_checkpoint(ckpt, scene, k, slaves)
+                write_checkpoint(ckpt, scene, k, slaves, result.flags)
                 while next_ckpt <= t + 1e-9 * dt:
                     next_ckpt += interval
             if stop:
@@ -170,7 +203,9 @@ def cosimulate(scene, fmu_paths: dict, signals_csv=None, t_end=None, progress=No
                 break
             if coupling == "jacobi" or k == 0:
                 feed_solvers()
-            row = [t] + [x for _, sl, _ in slaves for x in sl.get(sl.outputs)]
+            row = [t] + motion.get(motion.outputs)
+            for name, sl, _ in slaves[1:]:
+                row += guard.outputs(name, t)
             result.rows.append(row)
             if writer:
                 writer.writerow([repr(x) for x in row])
@@ -178,21 +213,82 @@ def cosimulate(scene, fmu_paths: dict, signals_csv=None, t_end=None, progress=No
                     out.flush()
             if k == n_steps:
                 break
+            if scene.run.solvers and not guard.running():
+                result.completed = False
+                result.message = f"every solver stopped ({'; '.join(f.line() for f in result.flags)})"
+                break
             h = min(dt, t_end - t) if k == n_steps - 1 else dt
             motion.step(t, h)
             if coupling == "gauss-seidel":
                 feed_solvers()
-            for sl in solvers:
-                sl.step(t, h)
+            for name, sl, _ in slaves[1:]:
+                if sl in guard.running():
+                    guard.step(name, t, h)
             progress.update(t + h)
         if result.completed and ckpt is not None and ckpt.exists():
             ckpt.unlink()
     except FmuStepRefused as exc:
         result.completed, result.message = False, str(exc)
+    except OSError as exc:  # a full disk, a vanished folder: stop, keep what reached the disk
+        result.completed = False
+        result.output_error = (f"writing {exc.filename or signals_csv} failed at t = {result.time[-1] if result.rows else t0:.6g} s: "
+                               f"{exc.strerror or exc}; what reached the disk before is kept")
+        result.message = result.output_error
     finally:
         progress.close()
         if out:
-            out.close()
+            try:
+                out.close()
+            except OSError:
+                pass  # the same failure again: reported above
         for _, sl, _ in slaves:
             sl.close()
     return result
+
+
+class Validity:
+    """The solvers' `valid` flags during a run: raises a Flag the first time a
+    solver's `valid` is false or it refuses a step, and applies the action."""
+
+    def __init__(self, result: RunResult, solvers: dict, action: str, notify):
+        self.result, self.solvers, self.action, self.notify = result, solvers, action, notify
+
+    def running(self) -> list:
+        stopped = set(self.result.stopped)
+        return [sl for name, sl in self.solvers.items() if name not in stopped]
+
+    def _raise(self, name, t, reason, action):
+        flag = Flag(name, float(t), reason, action)
+        self.result.flags.append(flag)
+        self.notify(flag.line())
+
+    def _reason(self, name) -> str:
+        msgs = [m for level, m in self.solvers[name].messages if level in ("WARNING", "ERROR")]
+        return re.sub(r"^at t = \S+ s,? ", "", msgs[-1].split("\n")[0]) if msgs else "valid = 0 (no reason logged)"
+
+    def outputs(self, name, t) -> list:
+        """The solver's outputs at t as they go to the row: NaN (valid = 0) once stopped or masked."""
+        sl = self.solvers[name]
+        flag = self.result.flag(name)
+        if flag is not None and flag.action == "stopped":
+            return [0.0 if v == "valid" else np.nan for v in sl.outputs]
+        values = sl.get(sl.outputs)
+        if flag is None and not values[sl.outputs.index("valid")]:
+            self._raise(name, t, self._reason(name), self.action)
+            return self.outputs(name, t)
+        if flag is not None and flag.action == "masked":
+            return [x if v == "valid" else np.nan for v, x in zip(sl.outputs, values)]
+        return values
+
+    def step(self, name, t, h) -> None:
+        """Step a running solver; a refused step stops it (flagged at t + h, where it could not reach)."""
+        try:
+            self.solvers[name].step(t, h)
+        except FmuStepRefused:
+            reason = f"step from t = {t:.6g} s refused: {self._reason(name)}"
+            flag = self.result.flag(name)
+            if flag is None:
+                self._raise(name, t + h, reason, "stopped")
+            else:
+                flag.action = "stopped"
+                self.notify(f"{name}: {reason}; stopped there")

@@ -15,8 +15,13 @@ def run_scene(scene, out_dir, t_end=None, resume=False, should_stop=None) -> dic
     out.mkdir(parents=True, exist_ok=True)
     fmus = build_fmus(out / "fmus", ["TankMotion"] + [SOLVER_FMUS[s][0] for s in scene.run.solvers])
     snapshots = out / "snapshots" if scene.sph.snapshot_interval > 0 else ""
+    if snapshots and not resume:
+        for old in Path(snapshots).glob("sph_*.vtk"):  # a fresh run does not mix with a previous one's
+            old.unlink()
     result = cosimulate(scene, fmus, signals_csv=out / "signals.csv", t_end=t_end, snapshot_dir=snapshots,
                         resume=resume, should_stop=should_stop)
+    if result.output_error:
+        raise OSError(result.output_error)
     report = compare_run(scene, result)
     (out / "comparison.json").write_text(json.dumps(report, indent=2))
     files = {"signals": out / "signals.csv", "comparison": out / "comparison.json"}

@@ -3,6 +3,7 @@
 from pathlib import Path
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -10,37 +11,52 @@ import matplotlib.pyplot as plt  # noqa: E402
 PROBE_LABELS = {"eta_095": "x/L = 0.95", "eta_099": "x/L = 0.99", "eta_100": "x/L = 1"}
 
 
-def _panels(t, panels, title, path):
-    """One figure of stacked panels; panels: [(ylabel, [(label, y), ...]), ...]."""
-    fig, axes = plt.subplots(len(panels), 1, sharex=True, figsize=(9, 2.3 * len(panels)))
+def _panels(t, panels, title, path, marks=()):
+    """One figure of stacked panels; panels: [(ylabel, [(label, y), ...]), ...];
+    marks: [(time, label)] drawn as vertical lines on every panel. The legend
+    lies outside the axes, right of the top panel."""
+    fig, axes = plt.subplots(len(panels), 1, sharex=True, figsize=(10, 2.3 * len(panels)))
     for ax, (ylabel, curves) in zip(axes, panels):
         for label, y in curves:
             ax.plot(t, y, label=label, lw=0.9)
+        for i, (tm, label) in enumerate(marks):
+            ax.axvline(tm, color="k", ls="--", lw=0.8, label=label if ax is axes[0] else None)
         ax.set_ylabel(ylabel)
         ax.grid(alpha=0.3)
-    if any(label for _, curves in panels for label, _ in curves):
-        axes[0].legend(loc="upper right")
+    if any(label for _, curves in panels for label, _ in curves) or marks:
+        axes[0].legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
     axes[0].set_title(title)
     axes[-1].set_xlabel("t [s]")
     return _save(fig, path)
 
 
 def plot_run(scene, result, out_dir) -> list:
+    """probes.png, motion.png, loads.png; a solver's curves end at its flag
+    (fmus.master.Flag), which is marked by a dashed line."""
     out_dir = Path(out_dir)
     t = result.time
     solvers = [s for s in scene.run.solvers if f"{s}.eta_095" in result.columns]
+    marks = [(f.time, f"{f.solver} invalid, t = {f.time:.4g} s") for f in result.flags]
+
+    def valid(s, q):
+        y = result.signal(f"{s}.{q}").copy()
+        flag = result.flag(s)
+        if flag is not None:
+            y[t >= flag.time - 1e-9] = np.nan
+        return y
+
     h = scene.fluid.depth
-    probes = [(f"eta/h, {label}", [(s, result.signal(f"{s}.{p}") / h) for s in solvers])
+    probes = [(f"eta/h, {label}", [(s, valid(s, p) / h) for s in solvers])
               for p, label in PROBE_LABELS.items()]
     motion = [(f"{q} [{unit}]", [("", result.signal(f"motion.{q}"))])
               for q, unit in (("sway", "m"), ("heave", "m"), ("roll", "rad"))]
-    loads = [(f"{q} [{unit}]", [(s, result.signal(f"{s}.{q}")) for s in solvers])
+    loads = [(f"{q} [{unit}]", [(s, valid(s, q)) for s in solvers])
              for q, unit in (("force_x", "N"), ("force_y", "N"), ("moment", "N m"))]
     return [
         _panels(t, probes, f"{scene.name}: free-surface elevation at the probes (h = {h:g} m)",
-                out_dir / "probes.png"),
+                out_dir / "probes.png", marks),
         _panels(t, motion, f"{scene.name}: tank motion", out_dir / "motion.png"),
-        _panels(t, loads, f"{scene.name}: liquid loads on the tank (tank axes)", out_dir / "loads.png"),
+        _panels(t, loads, f"{scene.name}: liquid loads on the tank (tank axes)", out_dir / "loads.png", marks),
     ]
 
 

@@ -25,6 +25,13 @@ class Progress:
                           f"wall {wall:.1f} s  remaining ~{eta:.1f} s   ")
         self.stream.flush()
 
+    def note(self, line: str) -> None:
+        """One line on the stream now, whether or not it is a terminal (clears the progress line first)."""
+        if self.enabled:
+            self.stream.write("\r\033[K")
+        self.stream.write(f"slosh: {line}\n")
+        self.stream.flush()
+
     def close(self) -> None:
         if self.enabled:
             self.update(self.total, force=True)

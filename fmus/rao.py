@@ -21,13 +21,15 @@ last state. At the end rao.csv is rewritten in a fixed order, so an
 interrupted and resumed sweep ends with the same file as an uninterrupted one."""
 
 import csv
+import json
 import os
+import shutil
 from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
 
-from fmus.archive import pack, unpack, write_atomic
+from fmus.archive import flatten, pack, unpack, write_atomic
 from fmus.progress import Progress
 
 COLUMNS = ("omega_ratio", "direction", "eta_095_max", "eta_099_max", "eta_100_max", "eta_100_min", "valid",
@@ -38,15 +40,16 @@ SOLVERS = ("modal", "sph")
 
 def parse_range(text: str):
     """START:STOP:STEP (STOP included when on the grid) -> array of ratios."""
+    allowed = "START:STOP:STEP with 0 < START <= STOP, STEP > 0, finite"
     try:
         start, stop, step = (float(x) for x in text.split(":"))
     except ValueError:
-        raise ValueError(f"--omega-ratio must be START:STOP:STEP, got {text!r}") from None
-    if not (start > 0 and stop >= start and step > 0 and np.isfinite([start, stop, step]).all()):
-        raise ValueError(f"--omega-ratio needs 0 < START <= STOP and STEP > 0, got {text!r}")
+        raise ValueError(f"--omega-ratio: = {text!r} is not {allowed}") from None
+    if not (np.isfinite([start, stop, step]).all() and start > 0 and stop >= start and step > 0):
+        raise ValueError(f"--omega-ratio: = {text!r} is out of range: allowed {allowed}")
     n = int(np.floor((stop - start) / step + 1e-9)) + 1
     if n > 10000:
-        raise ValueError(f"--omega-ratio gives {n} frequencies; at most 10000")
+        raise ValueError(f"--omega-ratio: = {text!r} gives {n} frequencies: allowed at most 10000")
     return start + step * np.arange(n)
 
 
@@ -80,10 +83,24 @@ def steady(history, window: int, tol: float) -> bool:
     return True
 
 
-def compute_point(spec: PointSpec, previous=None):
+class _Stopped(Exception):
+    """should_stop() said so: abandon the point or the sweep."""
+
+
+class SweepInterrupted(Exception):
+    """A sweep stopped on request; the finished points are in rao.csv."""
+
+    def __init__(self, done: int, total: int, out_dir):
+        super().__init__(f"{done} of {total} points done in {Path(out_dir) / 'rao.csv'}")
+        self.done, self.total, self.out_dir = done, total, out_dir
+
+
+def compute_point(spec: PointSpec, previous=None, should_stop=None):
     """Run one frequency; previous: (row, state) of the chain's previous point,
     or None to start from rest. Returns (row, final state or None if the run
-    left its range fatally, so that the next point starts from rest)."""
+    left its range fatally, so that the next point starts from rest).
+    should_stop() is polled after every period: when true, the point is
+    abandoned (_Stopped)."""
     scene = spec.scene
     omega = spec.ratio * scene.omega_r
     x = [p * scene.tank.length for p in PROBES]
@@ -103,6 +120,8 @@ def compute_point(spec: PointSpec, previous=None):
         stepper, fatal = SPHPeriods(spec.sph_config, scene.motion_config(), omega, x, state0), 1
     extremes, history, worst, is_steady = [], [], 0, False
     for _ in range(spec.max_periods):
+        if should_stop is not None and should_stop():
+            raise _Stopped()
         ext, code = stepper.period()
         worst = max(worst, code)
         if code == fatal:
@@ -137,13 +156,28 @@ def _parse(raw) -> dict:
     return row
 
 
-class SweepFolder:
-    """rao.csv and states/ of one sweep: finished points survive a kill."""
+class SweepMismatch(ValueError):
+    """The folder holds a sweep of another scene or with other settings."""
 
-    def __init__(self, out_dir):
+
+class SweepFolder:
+    """rao.csv, states/ and sweep.json (the scene and settings the points were
+    computed with) of one sweep: finished points survive a kill, and are
+    never mixed with points of another scene or other settings."""
+
+    def __init__(self, out_dir, identity: dict, force=False):
         self.dir = Path(out_dir)
-        self.csv, self.states = self.dir / "rao.csv", self.dir / "states"
+        self.csv, self.states, self.ident = self.dir / "rao.csv", self.dir / "states", self.dir / "sweep.json"
+        old = json.loads(self.ident.read_text()) if self.ident.exists() else None
+        if old is not None and old != identity or old is None and self.csv.exists():
+            if not force:
+                diff = "an unknown sweep (no sweep.json)" if old is None else "another sweep; it differs in " + \
+                    ", ".join(sorted(k for k in set(old) | set(identity) if old.get(k) != identity.get(k)))
+                raise SweepMismatch(f"--out: {self.dir} holds {diff}; use another --out, or --force to start over")
+            self.csv.unlink(missing_ok=True)
+            shutil.rmtree(self.states, ignore_errors=True)
         self.states.mkdir(parents=True, exist_ok=True)
+        self.ident.write_text(json.dumps(identity, indent=1, sort_keys=True))
 
     def finished(self) -> dict:
         """key -> row of the points already in rao.csv (a torn last line is dropped)."""
@@ -210,9 +244,14 @@ def chains(scene, ratios, direction, solver, max_periods, window, tol, threads=0
 
 
 def sweep(scene, ratios, direction="up", out_dir=".", n_periods=100, window=5, solver="modal", tol=5e-3,
-          scheduler="local", workers=None) -> list:
+          scheduler="local", workers=None, should_stop=None, force=False) -> list:
     """Run (or finish) the sweep into out_dir; scheduler: 'serial' (this
-    process), 'local' (a Dask LocalCluster) or the address of a Dask scheduler."""
+    process), 'local' (a Dask LocalCluster) or the address of a Dask scheduler.
+    should_stop() is polled as the sweep goes: when true, the points in
+    progress are abandoned, the workers shut down and SweepInterrupted is
+    raised (a rerun finishes the sweep). A folder that holds a sweep of
+    another scene or other settings is refused (SweepMismatch) unless force,
+    which starts over."""
     if solver not in SOLVERS:
         raise ValueError(f"--solver must be one of {list(SOLVERS)}, got {solver!r}")
     if scene.motion.sway is None or scene.motion.table is not None:
@@ -221,7 +260,10 @@ def sweep(scene, ratios, direction="up", out_dir=".", n_periods=100, window=5, s
         raise ValueError(f"--window must be in [1, --periods = {n_periods}), got {window}")
     if not (0 < tol < 1):
         raise ValueError(f"--tol must be in (0, 1), got {tol}")
-    folder = SweepFolder(out_dir)
+    swept = ("name", "plots", "motion.sway.omega", "motion.sway.omega_ratio")  # fields that do not change a point
+    identity = {**{k: v for k, v in flatten(scene.to_dict()).items() if k not in swept and not k.startswith("run.")},
+                "--solver": solver, "--periods": n_periods, "--window": window, "--tol": tol}
+    folder = SweepFolder(out_dir, json.loads(json.dumps(identity, default=str)), force)
     done = folder.finished()
     cores = os.cpu_count() or 1
     n_chains = len(ratios) if direction == "none" else 2 if direction == "both" else 1
@@ -248,14 +290,17 @@ def sweep(scene, ratios, direction="up", out_dir=".", n_periods=100, window=5, s
         done[spec.key] = result[0]
         progress.update(len(done))
 
+    stop = should_stop or (lambda: False)
     try:
         if scheduler == "serial":
             for chain, previous in todo:
                 for spec in chain:
-                    previous = compute_point(spec, previous)
+                    previous = compute_point(spec, previous, stop)
                     finish(spec, previous)
         else:
-            _run_dask(todo, finish, scheduler, n_workers)
+            _run_dask(todo, finish, scheduler, n_workers, stop)
+    except _Stopped:
+        raise SweepInterrupted(len(done), total, out_dir) from None
     finally:
         progress.close()
     rows = [done[s.key] for chain in plan for s in chain]
@@ -266,17 +311,29 @@ def sweep(scene, ratios, direction="up", out_dir=".", n_periods=100, window=5, s
     return rows
 
 
-def _run_dask(todo, finish, scheduler, n_workers):
-    """Each chain as Dask futures, each depending on the previous point's."""
-    from dask.distributed import Client, LocalCluster, as_completed
+def _run_dask(todo, finish, scheduler, n_workers, should_stop):
+    """Each chain as Dask futures, each depending on the previous point's.
+    The local cluster's worker processes ignore SIGINT (a Ctrl-C reaches the
+    whole process group; this process decides, through should_stop); on a
+    stop the futures are cancelled and the cluster is closed with Dask's
+    logging silenced, then _Stopped is raised."""
+    import logging
+    import signal
+
+    from dask.distributed import Client, LocalCluster, wait
 
     cluster = None
     if scheduler == "local":
-        cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
-                               dashboard_address=None)
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)  # inherited by the spawned workers
+        try:
+            cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
+                                   dashboard_address=None)
+        finally:
+            signal.signal(signal.SIGINT, previous)
         client = Client(cluster)
     else:
         client = Client(scheduler)
+    stopped = False
     try:
         futures = {}
         for chain, previous in todo:
@@ -285,9 +342,22 @@ def _run_dask(todo, finish, scheduler, n_workers):
                 fut = client.submit(compute_point, spec, prev, pure=False)
                 futures[fut] = spec
                 prev = fut if spec.direction != "none" else None
-        for fut in as_completed(list(futures)):
-            finish(futures[fut], fut.result())
+        pending = set(futures)
+        while pending and not stopped:
+            try:
+                done, pending = wait(pending, timeout=0.2, return_when="FIRST_COMPLETED")
+            except TimeoutError:
+                done = ()
+            for fut in done:
+                finish(futures[fut], fut.result())
+            stopped = bool(pending) and should_stop()
+        if stopped:
+            for name in ("distributed", "tornado", "asyncio"):
+                logging.getLogger(name).setLevel(logging.CRITICAL + 1)
+            client.cancel(list(pending))
     finally:
         client.close()
         if cluster is not None:
             cluster.close()
+    if stopped:
+        raise _Stopped()

@@ -1,6 +1,7 @@
 """A thin wrapper over fmpy's FMU2Slave: variables by name, FMU log messages
 collected, and every FMI status checked in one place."""
 
+import os
 from ctypes import byref
 
 from fmpy import extract, read_model_description
@@ -10,6 +11,7 @@ from fmpy.fmi2 import (FMU2Slave, calloc, fmi2CallbackAllocateMemoryTYPE,
                        free)
 
 _LABELS = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
+os.environ["SLOSH_FMU_ECHO"] = "0"  # this host collects the FMUs' log (fmus.adapter echoes errors otherwise)
 _INSTANCES = {}  # instance name -> Slave: fmpy's logger proxy keeps one callback per process
 
 
@@ -56,10 +58,14 @@ class Slave:
         return self.messages[-1][1] if self.messages else "(the FMU logged nothing)"
 
     def _call(self, what, fn, *args):
+        seen = len(self.messages)
         try:
             return fn(*args)
         except FMICallException as exc:
-            raise FmuStepRefused(f"{self.name}: {what} refused ({exc}); FMU says: {self.last_message()}") from None
+            # the FMU's own error first: pythonfmu adds a generic one when it answers fmi2Fatal
+            errors = [m for level, m in self.messages[seen:] if level == "ERROR"]
+            says = errors[0] if errors else self.last_message()
+            raise FmuStepRefused(f"{self.name}: {what} refused ({exc}); FMU says: {says}") from None
 
     def set(self, values: dict) -> None:
         """Set variables by name, dispatching on their FMI type."""

@@ -1,30 +1,75 @@
-"""The `slosh` command line: parses, then calls library functions. Heavy
-imports (numba, fmpy, matplotlib) are made lazily inside each command."""
+"""The `slosh` command line: parses, checks every argument and the output
+folder, then calls library functions. Heavy imports (numba, fmpy,
+matplotlib) are made lazily inside each command.
+
+Exit status: 0 completed; 1 stopped by a solver (an invalid state with
+run.on_invalid = "stop", a refused step) or a FAIL in the stability matrix;
+2 bad input (a scene field, a command-line argument, an unusable output
+folder, a full disk); 130 interrupted (SIGINT, SIGTERM)."""
 
 import argparse
 import json
+import math
+import re
+import shlex
 import sys
 import time
 from pathlib import Path
 
+from slosh import outdir
+
+
+class UsageError(ValueError):
+    """A command-line argument out of range; the message names the option."""
+
+
+def _allowed(option, value, ok: bool, allowed: str):
+    if not ok:
+        raise UsageError(f"{option}: = {value!r} is out of range: allowed {allowed}")
+
+
+def note(line: str) -> None:
+    print(f"slosh: {line}", file=sys.stderr, flush=True)
+
 
 def _scene(args):
     """The scene of the command line (name or file, --set and option overrides);
-    prints the modal system's range warnings when the scene uses it."""
-    from slosh.scene import load_scene
+    each option is checked under its own name; prints the modal system's
+    range warnings when the scene uses it."""
+    from slosh.scene import SOLVERS, load_scene
 
     overrides = list(getattr(args, "set", None) or [])
     if getattr(args, "solvers", None):
-        overrides.append("run.solvers=" + json.dumps(args.solvers.split(",")))
+        names = args.solvers.split(",")
+        for n in names:
+            _allowed("--solvers", n, n in SOLVERS, f"a comma-separated list of {', '.join(SOLVERS)}")
+        _allowed("--solvers", args.solvers, len(set(names)) == len(names), "distinct names")
+        overrides.append("run.solvers=" + json.dumps(names))
     if getattr(args, "coupling", None):
         overrides.append("run.coupling=" + json.dumps(args.coupling))
-    if getattr(args, "t_end", None) is not None:
-        overrides.append(f"run.t_end={args.t_end!r}")
+    t_end = getattr(args, "t_end", None)
+    if t_end is not None:
+        comm = load_scene(args.scene, overrides).run.comm_step
+        _allowed("--t-end", t_end, math.isfinite(t_end) and t_end >= comm,
+                 f">= run.comm_step = {comm:g} s (finite)")
+        overrides.append(f"run.t_end={t_end!r}")
     scene = load_scene(args.scene, overrides)
     if "modal" in scene.run.solvers or getattr(args, "solver", None) == "modal":
         for w in scene.modal_warnings():
             print(f"slosh: warning: {w}", file=sys.stderr)
     return scene
+
+
+def _out(args, writes=(), default=None, interrupted=None):
+    """The checked --out folder (default: `default`); says what it overwrites."""
+    out = Path(args.out) if args.out is not None else default
+    if getattr(args, "resume", False) and not (out / interrupted).exists():
+        raise UsageError(f"--resume: no {interrupted} in {out} to resume from (a completed run removes it)")
+    replaced = outdir.prepare(out, writes, interrupted=interrupted, resume=getattr(args, "resume", False),
+                              force=getattr(args, "force", False))
+    if replaced and not getattr(args, "resume", False):
+        note(f"overwriting {', '.join(replaced)} in {out} (a previous run)")
+    return out
 
 
 def cmd_scenes(args):
@@ -43,9 +88,10 @@ def cmd_show(args):
 
 
 def cmd_build(args):
-    from fmus.build import build_fmus
+    from fmus.build import SCRIPTS, build_fmus
 
-    for name, path in build_fmus(args.out).items():
+    out = _out(args, [f"{n}.fmu" for n in SCRIPTS], Path("fmus_out"))
+    for name, path in build_fmus(out).items():
         print(f"{name}: {path}")
 
 
@@ -76,42 +122,78 @@ class StopRequest:
         return self.signal is not None
 
 
+RUN_FILES = ("signals.csv", "comparison.json", "probes.png", "motion.png", "loads.png", "fmus", "snapshots")
+
+
 def cmd_run(args):
+    from fmus.master import CHECKPOINT
     from fmus.pipeline import run_scene
 
     scene = _scene(args)
+    out = _out(args, RUN_FILES, outdir.default(scene.name), interrupted=CHECKPOINT)
     t0 = time.perf_counter()
     with StopRequest() as stop:
-        res = run_scene(scene, args.out, resume=getattr(args, "resume", False), should_stop=stop.requested)
+        res = run_scene(scene, out, resume=args.resume, should_stop=stop.requested)
     r = res["result"]
     resumed = "" if r.resumed_at is None else f" (resumed at t = {r.resumed_at:.6g} s)"
     print(f"{scene.name}: {'completed' if r.completed else 'STOPPED'} at t = {r.time[-1]:.6g} s "
           f"in {time.perf_counter() - t0:.1f} s wall{resumed}")
     if not r.completed:
         print(f"  reason: {r.message}")
+    for f in r.flags:
+        print(f"  {f.solver}: invalid from t = {f.time:.6g} s ({f.action}); compared up to "
+              f"t = {res['report']['window_s'][1]:.6g} s")
     for key, path in res["files"].items():
         for p in (path if isinstance(path, list) else [path]):
             print(f"  {key}: {p}")
-    return 0 if r.completed else 130 if stop.requested() else 1
+    return exit_status(r, stop.requested())
+
+
+def exit_status(result, interrupted: bool) -> int:
+    """0 completed with every solver to the end; 1 stopped by a solver (a
+    flag with run.on_invalid = 'stop', a refused step); 130 interrupted
+    (2, bad input, comes from main)."""
+    if interrupted:
+        return 130
+    return 0 if result.completed and not result.stopped else 1
 
 
 def cmd_rao(args):
-    from fmus.rao import parse_range, sweep
+    from fmus.rao import SweepInterrupted, parse_range, sweep
 
-    scene = _scene(args)
+    _allowed("--periods", args.periods, args.periods >= 2, ">= 2")
+    _allowed("--window", args.window, 1 <= args.window < args.periods, f"in [1, --periods = {args.periods})")
+    _allowed("--tol", args.tol, 0 < args.tol < 1, "in (0, 1)")
+    _allowed("--workers", args.workers, args.workers is None or args.workers >= 1, ">= 1")
+    _check_scheduler(args.scheduler)
     ratios = parse_range(args.omega_ratio)
+    scene = _scene(args)
+    out = _out(args, (), outdir.default(scene.name, "-rao"))
     t0 = time.perf_counter()
-    rows = sweep(scene, ratios, args.direction, args.out, args.periods, args.window, args.solver, args.tol,
-                 args.scheduler, args.workers)
+    try:
+        with StopRequest() as stop:
+            rows = sweep(scene, ratios, args.direction, out, args.periods, args.window, args.solver, args.tol,
+                         args.scheduler, args.workers, should_stop=stop.requested, force=args.force)
+    except SweepInterrupted as exc:
+        again = [a for a in args.argv if a != "--force"]
+        if args.out is None:
+            again += ["--out", str(out)]
+        note(f"interrupted: {exc}; finish the sweep with: slosh {shlex.join(again)}")
+        return 130
     print(f"{len(rows)} points ({len(ratios)} frequencies, direction {args.direction}, {args.solver}, "
           f"at most {args.periods} periods each) in {time.perf_counter() - t0:.1f} s; "
-          f"wrote {Path(args.out) / 'rao.csv'}")
+          f"wrote {out / 'rao.csv'}")
     unsteady = [r for r in rows if not r["steady"]]
     if unsteady:
         print(f"  {len(unsteady)} point(s) reached --periods without a steady state (steady = 0 in rao.csv)")
     bad = [r for r in rows if not r["valid"]]
     if bad:
         print(f"  {len(bad)} point(s) left the solver's range (valid = 0 in rao.csv)")
+
+
+def _check_scheduler(value):
+    _allowed("--scheduler", value, value in ("local", "serial") or bool(re.fullmatch(r"(\w+://)?[\w.-]+:\d+", value)),
+             "'local', 'serial' or a Dask scheduler address such as tcp://host:8786")
 
 
 def cmd_osp(args):
@@ -124,8 +206,7 @@ def cmd_osp(args):
     from fmus.parameters import PROBE_OUTPUTS
 
     scene = _scene(args)
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = _out(args, ("fmus", "OspSystemStructure.xml", "libcosim_signals.csv"), outdir.default(scene.name, "-osp"))
     build_fmus(out / "fmus", ["TankMotion"] + [SOLVER_FMUS[s][0] for s in scene.run.solvers])
     xml = out / "OspSystemStructure.xml"
     xml.write_text(system_structure(scene))
@@ -147,9 +228,11 @@ def cmd_reproduce(args):
     """The paper's figures 3-13 and report.md (QUICK by default, FULL with --full)."""
     from slosh.reproduce import FULL, QUICK, reproduce
 
+    _check_scheduler(args.scheduler)
+    out = _out(args, ("report.md",), Path("out/reproduce"))
     t0 = time.perf_counter()
-    res = reproduce(FULL if args.full else QUICK, args.out, args.scheduler)
-    print(f"wrote {len(res['files'])} figures and {Path(args.out) / 'report.md'} in "
+    res = reproduce(FULL if args.full else QUICK, out, args.scheduler)
+    print(f"wrote {len(res['files'])} figures and {out / 'report.md'} in "
           f"{time.perf_counter() - t0:.0f} s")
 
 
@@ -157,8 +240,7 @@ def cmd_stability(args):
     """Run the stability matrix (QUICK, or LONG with --long); write stability.md and .json."""
     from slosh.stability import LONG, QUICK, as_json, markdown, run_case, violent
 
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    out = _out(args, ("stability.md", "stability.json"), Path("out/stability"))
     cases = violent() if args.violent else (LONG + violent()) if args.long else QUICK
     outcomes = []
     for i, case in enumerate(cases):
@@ -178,13 +260,15 @@ DEMO_OVERRIDES = ["run.t_end=20.0", "sph.resolution=8"]
 def cmd_demo(args):
     """lr1 near resonance through all three FMUs: modal and SPH compared at the probes."""
     args.scene, args.set, args.solvers, args.t_end = "lr1", DEMO_OVERRIDES, "modal,sph", None
+    args.resume, args.force, args.coupling = False, False, None
+    args.out = args.out or "out/demo"
     code = cmd_run(args)
     print(f"demo plots are in {Path(args.out).resolve()}")
     return code
 
 
 def build_parser():
-    p = argparse.ArgumentParser(prog="slosh", description="Sloshing in ship tanks: scenes, FMUs, co-simulation")
+    p = _Parser(prog="slosh", description="Sloshing in ship tanks: scenes, FMUs, co-simulation")
     sub = p.add_subparsers(dest="command", required=True)
     sub.add_parser("scenes", help="list the built-in scenes").set_defaults(fn=cmd_scenes)
 
@@ -196,13 +280,14 @@ def build_parser():
     scene_args(q)
     q.set_defaults(fn=cmd_show)
     q = sub.add_parser("build-fmus", help="write the FMUs")
-    q.add_argument("--out", default="fmus_out")
+    q.add_argument("--out", help="folder (default: fmus_out)")
     q.set_defaults(fn=cmd_build)
     q = sub.add_parser("run", help="co-simulate a scene through the FMUs")
     scene_args(q)
     q.add_argument("--solvers", help="comma-separated, e.g. modal,sph")
     q.add_argument("--t-end", type=float)
-    q.add_argument("--out", default="out/run")
+    q.add_argument("--out", help="folder (default: out/<scene name>)")
+    q.add_argument("--force", action="store_true", help="start over in a folder that holds an interrupted run")
     q.add_argument("--coupling", choices=("gauss-seidel", "jacobi"),
                    help="order of the motion -> solver exchange (default: the scene's run.coupling)")
     q.add_argument("--resume", action="store_true",
@@ -212,12 +297,12 @@ def build_parser():
     scene_args(q)
     q.add_argument("--solvers", help="comma-separated, e.g. modal,sph")
     q.add_argument("--t-end", type=float)
-    q.add_argument("--out", default="out/osp")
+    q.add_argument("--out", help="folder (default: out/<scene name>-osp)")
     q.add_argument("--run", action="store_true", help="also run it in libcosim (needs libcosimpy)")
     q.set_defaults(fn=cmd_osp)
     q = sub.add_parser("rao", help="frequency sweep (response amplitude operator)")
     scene_args(q)
-    q.add_argument("--solver", default="modal", help="modal or sph")
+    q.add_argument("--solver", default="modal", choices=("modal", "sph"))
     q.add_argument("--omega-ratio", required=True, metavar="START:STOP:STEP")
     q.add_argument("--direction", default="up", choices=("up", "down", "both", "none"))
     q.add_argument("--periods", type=int, default=100, help="most forcing periods per frequency")
@@ -228,13 +313,15 @@ def build_parser():
     q.add_argument("--scheduler", default="local",
                    help="'local' (a Dask LocalCluster), 'serial' (this process) or a Dask scheduler address")
     q.add_argument("--workers", type=int, help="Dask workers of the local cluster (default: chains, cores)")
-    q.add_argument("--out", default="out/rao")
+    q.add_argument("--out", help="folder (default: out/<scene name>-rao); a rerun finishes the sweep in it")
+    q.add_argument("--force", action="store_true",
+                   help="start over in a folder that holds a sweep of another scene or other settings")
     q.set_defaults(fn=cmd_rao)
     q = sub.add_parser("reproduce", help="the paper's figures 3-13 and a report (--quick or --full)")
     mode = q.add_mutually_exclusive_group()
     mode.add_argument("--quick", action="store_true", help="coarse settings, minutes (the default)")
     mode.add_argument("--full", action="store_true", help="production settings (hours to days, see README)")
-    q.add_argument("--out", default="out/reproduce")
+    q.add_argument("--out", help="folder (default: out/reproduce)")
     q.add_argument("--scheduler", default="local", help="Dask: 'local', 'serial' or a scheduler address")
     q.set_defaults(fn=cmd_reproduce)
     q = sub.add_parser("stability", help="stability matrix: scenes at the extremes, outcome table")
@@ -242,22 +329,58 @@ def build_parser():
                    help="the long runs (modal 2000, SPH 200 periods) and the violent set")
     q.add_argument("--violent", action="store_true",
                    help="the violent set: INSEAN breaking, A/h = 3, roll 30 deg, heave at 0.9 g, dam break")
-    q.add_argument("--out", default="out/stability")
+    q.add_argument("--out", help="folder (default: out/stability)")
     q.set_defaults(fn=cmd_stability)
     q = sub.add_parser("demo", help="the main job: lr1 near resonance, modal and SPH (h/dx = 8), 20 s")
-    q.add_argument("--out", default="out/demo")
+    q.add_argument("--out", help="folder (default: out/demo)")
     q.set_defaults(fn=cmd_demo)
     return p
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with its errors as one line (UsageError), not usage + message."""
+
+    def error(self, message):
+        raise UsageError(f"{self.prog}: {message} (see {self.prog} --help)")
+
+
+def _value_options(parser) -> set:
+    """Option strings, over all sub-commands, that take one value."""
+    subs = [a for a in parser._actions if isinstance(a, argparse._SubParsersAction)]
+    parsers = [parser] + [q for a in subs for q in a.choices.values()]
+    return {o for q in parsers for a in q._actions if a.option_strings and a.nargs is None
+            and not isinstance(a, (argparse._StoreTrueAction, argparse._HelpAction)) for o in a.option_strings}
+
+
+def _join_values(argv, parser) -> list:
+    """`--omega-ratio -1:1:0.1` as `--omega-ratio=-1:1:0.1`: argparse takes a value
+    that starts with '-' (and is not a plain negative number) for an option."""
+    options, out, i = _value_options(parser), [], 0
+    while i < len(argv):
+        if argv[i] in options and i + 1 < len(argv) and argv[i + 1].startswith("-") \
+                and argv[i + 1] not in options and not argv[i + 1].startswith("--"):
+            out.append(f"{argv[i]}={argv[i + 1]}")
+            i += 2
+        else:
+            out.append(argv[i])
+            i += 1
+    return out
 
 
 def main(argv=None):
     from slosh.scene import SceneError
 
-    args = build_parser().parse_args(argv)
+    argv = list(sys.argv[1:] if argv is None else argv)
+    parser = build_parser()
     try:
+        args = parser.parse_args(_join_values(argv, parser))
+        args.argv = argv
         return args.fn(args) or 0
-    except (SceneError, ValueError) as exc:
+    except (SceneError, ValueError) as exc:  # UsageError, OutputError, ResumeError included
         print(f"slosh: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # a write that failed (full disk, permissions) after the checks
+        print(f"slosh: error: {f'{exc.filename}: {exc.strerror}' if exc.filename else exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("slosh: interrupted", file=sys.stderr)

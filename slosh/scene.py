@@ -18,6 +18,7 @@ G = 9.81  # m/s^2, DESIGN section 1
 SOLVERS = ("modal", "sph")
 WALLS = ("ghosts", "mirror")  # SPH wall treatments (sph_core.boundary, sph_core.mirror)
 COUPLINGS = ("gauss-seidel", "jacobi")
+ON_INVALID = ("stop", "mask", "continue")  # what the master does when a solver's `valid` goes false
 SUMS = ("auto", "direct", "fft")  # quadratic sums of the modal system (modal_core.rhs.sums_work)
 BUILTIN = ("lr1", "lr2", "general2d", "insean", "still")
 _REQ = object()
@@ -149,6 +150,7 @@ class RunSpec:
     solvers: tuple = ("modal",)
     coupling: str = "gauss-seidel"    # or "jacobi" (fmus/master.py)
     checkpoint_interval: float = 10.0  # [s] of simulated time between checkpoints; 0: only when interrupted
+    on_invalid: str = "stop"          # or "mask", "continue" (fmus/master.py)
 
 
 @dataclass(frozen=True)
@@ -420,6 +422,9 @@ def scene_from_dict(raw: dict, base_dir=".") -> Scene:
     if coupling not in COUPLINGS:
         raise SceneError("run.coupling", f"must be one of {list(COUPLINGS)}, got {coupling!r}")
     checkpoint_interval = rs.num("checkpoint_interval", 10.0, lo=0.0, lo_open=False)
+    on_invalid = rs.text("on_invalid", "stop")
+    if on_invalid not in ON_INVALID:
+        raise SceneError("run.on_invalid", f"must be one of {list(ON_INVALID)}, got {on_invalid!r}")
     rs.finish()
 
     modal = modal_from_dict(top.sub("modal") or _Section({}, "modal"))
@@ -435,8 +440,8 @@ def scene_from_dict(raw: dict, base_dir=".") -> Scene:
     out.finish()
     top.finish()
 
-    scene = Scene(name, tank, fluid, motion, RunSpec(t_end, comm, tuple(solvers), coupling, checkpoint_interval), modal, sph,
-                  tuple(float(p) for p in probes), plots, str(base_dir))
+    run = RunSpec(t_end, comm, tuple(solvers), coupling, checkpoint_interval, on_invalid)
+    scene = Scene(name, tank, fluid, motion, run, modal, sph, tuple(float(p) for p in probes), plots, str(base_dir))
     if motion.table is not None:
         tab = scene.motion_config().table
         if t_end > tab.time[-1]:

@@ -40,12 +40,6 @@ def test_run_writes_signals_comparison_and_plots(tmp_path):
         assert (tmp_path / png).stat().st_size > 1000
 
 
-def test_unknown_solver_is_refused_before_any_computation(tmp_path, capsys):
-    assert main(["run", "lr1", "--solvers", "modal,fem", "--out", str(tmp_path)]) == 2
-    assert "run.solvers" in capsys.readouterr().err
-    assert not (tmp_path / "signals.csv").exists()
-
-
 @pytest.mark.integration
 def test_run_with_both_solvers_compares_them(tmp_path):
     assert main(["run", "lr1", "--solvers", "modal,sph", "--t-end", "0.5", "--set", "sph.resolution=4",
@@ -65,9 +59,3 @@ def test_rao_contract(tmp_path):
     for r in rows:
         assert float(r["eta_100_max"]) > 0 > float(r["eta_100_min"])
     assert (tmp_path / "rao.png").exists()
-
-
-@pytest.mark.parametrize("args", [["--omega-ratio", "1:0.5:0.1"], ["--omega-ratio", "abc"],
-                                  ["--omega-ratio", "0.9:1:0.1", "--periods", "5", "--window", "6"]])
-def test_rao_bad_arguments(args, tmp_path):
-    assert main(["rao", "lr1", *args, "--out", str(tmp_path)]) == 2

@@ -55,6 +55,24 @@ def test_fmus_equal_the_direct_solver_when_steps_coincide(fmus, coupling):
     assert err < 1e-9
 
 
+def test_jacobi_is_gauss_seidel_one_step_later(fmus):
+    """lr1 (modal, dt = 0.01 s, 20 s): the two couplings differ by up to
+    ~6% of the wall peak (the README's figure), and that difference is
+    exactly a one-step time shift: the motion starts at rest (ramp), so
+    Jacobi's first step is a step at rest and jacobi(t + dt) = gauss-seidel(t)
+    to round-off (1e-12 m allowed)."""
+    r = {}
+    for c in ("gauss-seidel", "jacobi"):
+        r[c] = cosimulate(load_scene("lr1", ["run.t_end=20.0", f"run.coupling='{c}'"]), fmus).signal("modal.eta_100")
+    gs, jac = r["gauss-seidel"], r["jacobi"]
+    d = gs - jac
+    shifted = np.abs(gs[:-1] - jac[1:]).max()
+    print(f"MEASURED gauss-seidel - jacobi at x/L = 1: max {np.abs(d).max():.3g} m "
+          f"({np.abs(d).max() / np.abs(gs).max():.1%} of the peak {np.abs(gs).max():.3g} m), "
+          f"RMS {np.sqrt(np.mean(d ** 2)):.3g} m; shifted by one step: {shifted:.3g} m")
+    assert np.abs(d).max() > 1e-4 and shifted < 1e-12
+
+
 def test_communication_step_converges_at_first_order(fmus):
     """Inputs held over a communication step H (zero-order hold) make the error
     O(H); against DOP853 with the exact forcing, over four halvings the
@@ -77,12 +95,16 @@ def test_communication_step_converges_at_first_order(fmus):
 
 
 def test_master_keeps_what_it_computed_when_a_step_is_refused(fmus, tmp_path):
-    """A scene that makes the modal state diverge: the run stops cleanly and the
-    rows up to the refusal are on disk."""
-    scene = load_scene("lr1", ["run.t_end=20.0", "run.comm_step=0.5", "modal.dt=0.5", "modal.modes=64"])  # RK4 unstable: w_N dt ~ 11 > 2.8
+    """A scene that makes the modal state diverge (told to go on past its
+    validity flag): the FMU refuses the step, the run stops cleanly, says so,
+    and the rows up to the refusal are on disk."""
+    scene = load_scene("lr1", ["run.t_end=20.0", "run.comm_step=0.5", "modal.dt=0.5", "modal.modes=64",
+                               "run.on_invalid='continue'"])  # RK4 unstable: w_N dt ~ 11 > 2.8
     csv = tmp_path / "signals.csv"
-    r = cosimulate(scene, fmus, signals_csv=csv)
-    assert not r.completed and "diverged" in r.message
+    said = []
+    r = cosimulate(scene, fmus, signals_csv=csv, notify=said.append)
+    assert not r.completed and r.stopped == ["modal"]
+    assert any("refused" in line and "diverged" in line for line in said), said
     lines = csv.read_text().strip().splitlines()
     assert len(lines) - 1 == len(r.rows) >= 2
 
