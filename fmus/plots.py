@@ -60,17 +60,56 @@ def plot_run(scene, result, out_dir) -> list:
     ]
 
 
-def plot_rao(scene, rows, out_path, solver="modal") -> Path:
-    fig, ax = plt.subplots(figsize=(8, 5))
-    for direction in sorted({r["direction"] for r in rows}):
+def draw_rao(ax, rows, column, depth, label, marker="o", ls="-"):
+    """One sweep on ax, each branch in its sweep order: a line through every
+    point; a filled marker where the point reached its steady state, a
+    hollow one where it ran to --periods without (the extremes of its last
+    window), a cross where it left the solver's range. Returns the kinds of
+    point drawn ({"steady", "unsteady", "invalid"}), for legend_rao."""
+    kinds = set()
+    for direction in ("up", "down", "none"):
         pts = sorted((r for r in rows if r["direction"] == direction), key=lambda r: r["omega_ratio"])
-        ax.plot([r["omega_ratio"] for r in pts], [r["eta_100_max"] / scene.fluid.depth for r in pts],
-                "o-", ms=3, label=f"{solver}, {direction}")
+        if not pts:
+            continue
+        x = np.array([r["omega_ratio"] for r in pts])
+        y = np.array([r[column] / depth for r in pts])
+        steady = np.array([bool(r["steady"]) and bool(r["valid"]) for r in pts])
+        invalid = np.array([not r["valid"] for r in pts])
+        line, = ax.plot(x, y, ls=ls, lw=0.9, label=f"{label}, {direction}")
+        c = line.get_color()
+        ax.plot(x[steady], y[steady], marker, ms=4, color=c, ls="none")
+        ax.plot(x[~steady & ~invalid], y[~steady & ~invalid], marker, ms=4, color=c, mfc="none", ls="none")
+        ax.plot(x[invalid], y[invalid], "x", ms=6, color=c, ls="none")
+        kinds |= {"steady"} if steady.any() else set()
+        kinds |= {"unsteady"} if (~steady & ~invalid).any() else set()
+        kinds |= {"invalid"} if invalid.any() else set()
+    return kinds
+
+
+def legend_rao(ax, kinds) -> None:
+    """Legend outside the axes: the curves, then what the markers mean."""
+    from matplotlib.lines import Line2D
+
+    meaning = {"steady": ("o", "k", "steady state reached"),
+               "unsteady": ("o", "none", "not steady within --periods (last window)"),
+               "invalid": ("x", "k", "left the solver's range (valid = 0)")}
+    handles, labels = ax.get_legend_handles_labels()
+    for k in ("steady", "unsteady", "invalid"):
+        if k in kinds:
+            m, face, text = meaning[k]
+            handles.append(Line2D([], [], marker=m, color="k", mfc=face, ls="none"))
+            labels.append(text)
+    ax.legend(handles, labels, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
+
+
+def plot_rao(scene, rows, out_path, solver="modal") -> Path:
+    fig, ax = plt.subplots(figsize=(10, 5))
+    kinds = draw_rao(ax, rows, "eta_100_max", scene.fluid.depth, solver)
     ax.set_xlabel("omega/omega_r")
-    ax.set_ylabel("steady-state max eta/h at x/L = 1")
-    ax.set_title(f"{scene.name}: response amplitude operator")
+    ax.set_ylabel("max eta/h at x/L = 1 (last window)")
+    ax.set_title(f"{scene.name}: response amplitude operator ({solver})")
     ax.grid(alpha=0.3)
-    ax.legend()
+    legend_rao(ax, kinds)
     return _save(fig, Path(out_path))
 
 

@@ -9,7 +9,9 @@ every point from rest, all points in parallel.
 Steady state: a point runs whole forcing periods until, over `window`
 consecutive periods, the maximum and the minimum of eta at x/L = 1 change
 from one period to the next by less than `tol` times that period's wave
-height, or until `max_periods`; `steady` in rao.csv says which. Extremes are
+height and the drift still to come, extrapolated from how fast the changes
+shrink, is below that too (`steady`), or until `max_periods`; `steady` in
+rao.csv says which. Extremes are
 taken over the last `window` periods. A point whose state leaves the
 solver's range (modal validity flag, SPH failure) ends at that period with
 valid = 0; the chain goes on from that state unless it is not finite.
@@ -73,12 +75,30 @@ class PointSpec:
 
 def steady(history, window: int, tol: float) -> bool:
     """The last `window` periods each changed max and min of eta(L) by less
-    than tol x that period's wave height (history: list of (max, min))."""
-    if len(history) < window + 1:
+    than tol x that period's wave height, and what drift is left, extrapolated
+    geometrically, is below tol x height too (history: list of (max, min)).
+
+    The drift left: with d_k the period-to-period change of an extreme and
+    S, S' the sums of |d_k| over the last window and the one before, the
+    changes shrink by q = (S / S')^(1/window) per period, so the extreme
+    still moves by about |d_last| q / (1 - q) (a geometric tail). A slowly
+    decaying transient (lr1: mode 1 decays over 2/beta_1 = 61 s, 20 periods)
+    changes by little per period but by much in all; q >= 1 is not steady."""
+    if len(history) < 2 * window + 1:
         return False
-    for (m0, n0), (m1, n1) in zip(history[-window - 1:-1], history[-window:]):
-        height = m1 - n1
-        if not (height > 0 and abs(m1 - m0) <= tol * height and abs(n1 - n0) <= tol * height):
+    h = np.asarray(history[-2 * window - 1:], dtype=float)
+    height = h[-window:, 0] - h[-window:, 1]
+    if not np.all(height > 0):
+        return False
+    d = np.abs(np.diff(h, axis=0))                 # (2 window, 2): changes of max and min
+    if np.any(d[-window:] > tol * height[:, None]):
+        return False
+    last, before = d[-window:].sum(axis=0), d[:window].sum(axis=0)
+    for j in range(2):
+        if last[j] == 0.0:
+            continue
+        q = (last[j] / before[j]) ** (1.0 / window) if before[j] > 0 else np.inf
+        if not q < 1.0 or d[-1, j] * q / (1.0 - q) > tol * height[-1]:
             return False
     return True
 
@@ -243,7 +263,7 @@ def chains(scene, ratios, direction, solver, max_periods, window, tol, threads=0
     return [[spec(r, d) for r in (ratios[::-1] if d == "down" else ratios)] for d in dirs]
 
 
-def sweep(scene, ratios, direction="up", out_dir=".", n_periods=100, window=5, solver="modal", tol=5e-3,
+def sweep(scene, ratios, direction="up", out_dir=".", n_periods=300, window=5, solver="modal", tol=5e-3,
           scheduler="local", workers=None, should_stop=None, force=False) -> list:
     """Run (or finish) the sweep into out_dir; scheduler: 'serial' (this
     process), 'local' (a Dask LocalCluster) or the address of a Dask scheduler.
@@ -324,12 +344,20 @@ def _run_dask(todo, finish, scheduler, n_workers, should_stop):
 
     cluster = None
     if scheduler == "local":
-        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)  # inherited by the spawned workers
+        # inherited by the spawned workers: SIGINT ignored, and Dask's own log at error level only
+        # (a cancelled point is not a warning here)
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+        env = os.environ.get("DASK_LOGGING__DISTRIBUTED")
+        os.environ["DASK_LOGGING__DISTRIBUTED"] = "error"
         try:
             cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
                                    dashboard_address=None)
         finally:
             signal.signal(signal.SIGINT, previous)
+            if env is None:
+                del os.environ["DASK_LOGGING__DISTRIBUTED"]
+            else:
+                os.environ["DASK_LOGGING__DISTRIBUTED"] = env
         client = Client(cluster)
     else:
         client = Client(scheduler)

@@ -305,11 +305,12 @@ def build_parser():
     q.add_argument("--solver", default="modal", choices=("modal", "sph"))
     q.add_argument("--omega-ratio", required=True, metavar="START:STOP:STEP")
     q.add_argument("--direction", default="up", choices=("up", "down", "both", "none"))
-    q.add_argument("--periods", type=int, default=100, help="most forcing periods per frequency")
+    q.add_argument("--periods", type=int, default=300, help="most forcing periods per frequency")
     q.add_argument("--window", type=int, default=5,
                    help="periods that must be steady, and over which the extremes are taken")
     q.add_argument("--tol", type=float, default=5e-3,
-                   help="steady: period-to-period change of max and min of eta(L) below tol x wave height")
+                   help="steady: period-to-period change of max and min of eta(L), and the drift left "
+                        "(extrapolated), below tol x wave height")
     q.add_argument("--scheduler", default="local",
                    help="'local' (a Dask LocalCluster), 'serial' (this process) or a Dask scheduler address")
     q.add_argument("--workers", type=int, help="Dask workers of the local cluster (default: chains, cores)")

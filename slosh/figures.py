@@ -21,20 +21,18 @@ def _save(fig, path: Path, caption: str) -> Path:
 
 
 def rao(path, title, curves, column, depth, caption) -> Path:
-    """curves: [(label, rows of rao.csv)], each branch drawn in its sweep order."""
-    fig, ax = plt.subplots(figsize=(8, 4.8))
-    styles = {"up": "o-", "down": "s--", "none": "^:"}
-    for label, rows in curves:
-        for d in ("up", "down", "none"):
-            pts = [r for r in rows if r["direction"] == d]
-            if pts:
-                ax.plot([r["omega_ratio"] for r in pts], [r[column] / depth for r in pts], styles[d], ms=4,
-                        label=f"{label}, {d}")
+    """curves: [(label, rows of rao.csv)]; markers as in fmus.plots.draw_rao."""
+    from fmus.plots import draw_rao, legend_rao
+
+    fig, ax = plt.subplots(figsize=(10, 4.8))
+    kinds = set()
+    for (label, rows), (marker, ls) in zip(curves, [("o", "-"), ("s", "--"), ("^", ":")] * 4):
+        kinds |= draw_rao(ax, rows, column, depth, label, marker, ls)
     ax.set_xlabel("omega/omega_r")
-    ax.set_ylabel(f"steady max eta/h ({column})")
+    ax.set_ylabel(f"max eta/h ({column}, last window)")
     ax.set_title(title)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
+    legend_rao(ax, kinds)
     return _save(fig, Path(path), caption)
 
 

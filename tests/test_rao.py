@@ -2,6 +2,7 @@
 restartable output and Dask scheduling (fmus/rao.py)."""
 
 import csv
+import os
 import signal
 import subprocess
 import sys
@@ -64,7 +65,11 @@ def test_steady_state_is_detected_or_reported():
     print(f"MEASURED steady detection: lr1 0.8 steady after {settled['periods']} periods; "
           f"lr2 0.99 steady = {row['steady']} after {row['periods']}")
     assert row["steady"] == 0 and row["periods"] == 120
-    assert not steady([(1.0, -1.0), (1.1, -1.0)], 1, 0.01) and steady([(1.0, -1.0), (1.001, -1.0)], 1, 0.01)
+    assert not steady([(1.0, -1.0), (1.05, -1.0), (1.1, -1.0)], 1, 0.01)  # still moving: 2.4% of the height
+    assert steady([(1.0, -1.0)] * 3, 1, 0.01)  # periodic
+    fast = [(1.0 + 0.01 * 0.5 ** k, -1.0) for k in range(11)]   # halves each period: the tail is as large as the last change
+    slow = [(1.0 + 0.2 * 0.99 ** k, -1.0) for k in range(11)]   # 0.2% per period, but 20% still to go
+    assert steady(fast, 5, 0.005) and not steady(slow, 5, 0.005)
 
 
 def test_killed_sweep_restarts_to_the_same_csv(serial, tmp_path):
@@ -82,6 +87,34 @@ def test_killed_sweep_restarts_to_the_same_csv(serial, tmp_path):
     assert 0 < kept < 26, "the sweep must be killed mid-way"
     assert subprocess.run(args, capture_output=True).returncode == 0
     print(f"MEASURED killed after {kept} of 26 points; restarted")
+    assert (tmp_path / "rao.csv").read_bytes() == (serial / "rao.csv").read_bytes()
+
+
+def test_interrupted_dask_sweep_says_how_to_finish_it(serial, tmp_path):
+    """SIGINT to the whole process group (as Ctrl-C sends it) mid-sweep on a
+    Dask LocalCluster: exit 130 with one line on stderr (points done, the
+    command that finishes the sweep) and nothing else (no traceback, no Dask
+    warning); that command then finishes to the uninterrupted file."""
+    pytest.importorskip("dask.distributed")
+    args = ["rao", "lr1", "--omega-ratio", RATIOS, "--direction", "both", "--set", "output.plots=false",
+            "--out", str(tmp_path)]
+    p = subprocess.Popen([sys.executable, "-m", "slosh.cli", *args], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True, start_new_session=True)
+    deadline = time.time() + 180
+    while time.time() < deadline and p.poll() is None:
+        if (tmp_path / "rao.csv").exists() and len((tmp_path / "rao.csv").read_text().splitlines()) > 4:
+            break
+        time.sleep(0.01)
+    os.killpg(p.pid, signal.SIGINT)
+    out, err = p.communicate(timeout=120)
+    kept = len((tmp_path / "rao.csv").read_text().splitlines()) - 1
+    assert 0 < kept < 26, "the sweep must be interrupted mid-way"
+    print(f"MEASURED interrupted after {kept} of 26 points: {err.strip()}")
+    assert p.returncode == 130 and out == ""
+    assert err.count("\n") == 1 and err.startswith(f"slosh: interrupted: {kept} of 26 points done"), err
+    again = err.split("finish the sweep with: ")[1].strip().split()
+    assert again[0] == "slosh" and again[1:] == args
+    assert subprocess.run([sys.executable, "-m", "slosh.cli", *again[1:]], capture_output=True).returncode == 0
     assert (tmp_path / "rao.csv").read_bytes() == (serial / "rao.csv").read_bytes()
 
 
