@@ -42,7 +42,7 @@ ROWS = [
     ([*RAO, "--periods", "-3"], "--periods: = -3 is out of range: allowed >= 2"),
     ([*RAO, "--periods", "0"], "--periods: = 0 is out of range: allowed >= 2"),
     ([*RAO, "--periods", "5", "--window", "6"], "--window: = 6 is out of range: allowed in [1, --periods = 5)"),
-    ([*RAO, "--window", "0"], "--window: = 0 is out of range: allowed in [1, --periods = 100)"),
+    ([*RAO, "--window", "0"], "--window: = 0 is out of range: allowed in [1, --periods = 300)"),
     ([*RAO, "--tol", "0"], "--tol: = 0.0 is out of range: allowed in (0, 1)"),
     ([*RAO, "--tol", "-0.1"], "--tol: = -0.1 is out of range: allowed in (0, 1)"),
     ([*RAO, "--workers", "0"], "--workers: = 0 is out of range: allowed >= 1"),
