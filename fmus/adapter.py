@@ -49,10 +49,13 @@ def tank_and_fluid(p):
 
 
 def register_parameters(slave, specs):
-    """Register FMU parameters (fixed variability) with their defaults as attributes."""
-    for name, _, default, desc in specs:
-        setattr(slave, name, default)
-        cls = String if isinstance(default, str) else Integer if isinstance(default, int) else Real
+    """Register FMU parameters (fixed variability), started at the default scene's values."""
+    from fmus.parameters import default_values
+
+    start = default_values()
+    for name, _, typ, unit, desc in specs:
+        setattr(slave, name, typ(start[name]))
+        cls = {str: String, int: Integer, float: Real}[typ]
         slave.register_variable(cls(name, causality=Fmi2Causality.parameter,
                                     variability=Fmi2Variability.fixed, description=desc))
 
@@ -77,7 +80,7 @@ def register_kinematics(slave, causality):
 
 
 def parameter_values(slave, specs) -> dict:
-    return {name: getattr(slave, name) for name, _, _, _ in specs}
+    return {name: getattr(slave, name) for name, *_ in specs}
 
 
 def log_error(slave, message):

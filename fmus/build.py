@@ -2,7 +2,8 @@
 
 pythonfmu writes ModelStructure/Outputs but no InitialUnknowns; FMI 2.0
 requires every output with initial="calculated" (the default for outputs) to
-be listed there, so `fmpy validate` fails until we add them."""
+be listed there, so `fmpy validate` fails until we add them. pythonfmu has
+no units either: they are added here, with the default experiment."""
 
 import shutil
 import tempfile
@@ -19,9 +20,43 @@ SCRIPTS = {
 }
 
 
+# FMI 2.0 unit definitions: exponents of the SI base units (and rad)
+BASE_UNITS = {"m": {"m": 1}, "s": {"s": 1}, "rad": {"rad": 1}, "m/s": {"m": 1, "s": -1},
+              "m/s2": {"m": 1, "s": -2}, "rad/s": {"rad": 1, "s": -1}, "rad/s2": {"rad": 1, "s": -2},
+              "N": {"kg": 1, "m": 1, "s": -2}, "N.m": {"kg": 1, "m": 2, "s": -2}, "J": {"kg": 1, "m": 2, "s": -2},
+              "kg/m3": {"kg": 1, "m": -3}, "m2/s": {"m": 2, "s": -1}}
+
+
+def _add_units_and_experiment(root) -> None:
+    """Units on every Real variable that has one (fmus.parameters.unit_of), their
+    UnitDefinitions, and the default scene's DefaultExperiment."""
+    from fmus.parameters import default_experiment, unit_of
+
+    used = set()
+    for v in root.find("ModelVariables").findall("ScalarVariable"):
+        real, unit = v.find("Real"), unit_of(v.get("name"))
+        if real is not None and unit:
+            real.set("unit", unit)
+            used.add(unit)
+    children = list(root)
+    at = [c.tag for c in children].index("CoSimulation") + 1
+    if used:
+        units = ET.Element("UnitDefinitions")
+        for name in sorted(used):
+            ET.SubElement(ET.SubElement(units, "Unit", name=name), "BaseUnit",
+                          {k: str(e) for k, e in BASE_UNITS[name].items()})
+        root.insert(at, units)
+    if root.find("DefaultExperiment") is None:
+        start, stop, step = default_experiment()
+        root.insert([c.tag for c in root].index("ModelVariables"),
+                    ET.Element("DefaultExperiment", startTime=repr(start), stopTime=repr(stop), stepSize=repr(step)))
+
+
 def complete_model_description(xml_text: str) -> str:
-    """Add ModelStructure/InitialUnknowns listing every output (1-based indices)."""
+    """Add ModelStructure/InitialUnknowns listing every output (1-based
+    indices), the units and the default experiment."""
     root = ET.fromstring(xml_text)
+    _add_units_and_experiment(root)
     variables = root.find("ModelVariables").findall("ScalarVariable")
     outputs = [str(i + 1) for i, v in enumerate(variables) if v.get("causality") == "output"]
     structure = root.find("ModelStructure")

@@ -14,56 +14,63 @@ KINEMATICS = (
 PROBE_OUTPUTS = {"eta_095": 0.95, "eta_099": 0.99, "eta_100": 1.0}
 LOAD_OUTPUTS = ("force_x", "force_y", "moment")
 
-# (FMU parameter, scene field, default, description); Real unless the default is int or str
+# (FMU parameter, scene field, type, unit, description); start values: default_values()
 MOTION_PARAMETERS = tuple(
-    [(f"{dof}_{q}", f"motion.{dof}.{q}", dflt, f"{dof} {q} [{unit}]")
+    [(f"{dof}_{q}", f"motion.{dof}.{q}", float, unit, f"{dof} {q}")
      for dof, aunit in (("sway", "m"), ("heave", "m"), ("roll", "rad"))
-     for q, dflt, unit in (("amplitude", 0.0, aunit), ("omega", 1.0, "rad/s"), ("phase", 0.0, "rad"))]
-    + [("roll_axis_x", "motion.roll.axis[0]", 0.0, "roll axis x0 in the tank frame [m]"),
-       ("roll_axis_y", "motion.roll.axis[1]", 0.0, "roll axis y0 in the tank frame [m]"),
-       ("ramp_start", "motion.ramp.start", 0.0, "ramp start t0 [s] (eq. III.10)"),
-       ("ramp_duration", "motion.ramp.duration", 0.0, "ramp duration [s]; 0: no ramp"),
-       ("motion_table", "motion.table", "", "CSV motion table t,x_T,y_T,theta (empty: harmonics)")]
+     for q, unit in (("amplitude", aunit), ("omega", "rad/s"), ("phase", "rad"))]
+    + [("roll_axis_x", "motion.roll.axis[0]", float, "m", "roll axis x0 in the tank frame"),
+       ("roll_axis_y", "motion.roll.axis[1]", float, "m", "roll axis y0 in the tank frame"),
+       ("ramp_start", "motion.ramp.start", float, "s", "ramp start t0 (eq. III.10)"),
+       ("ramp_duration", "motion.ramp.duration", float, "s", "ramp duration; 0: no ramp"),
+       ("motion_table", "motion.table", str, "", "CSV motion table t,x_T,y_T,theta (empty: harmonics)")]
 )
 TANK_PARAMETERS = (
-    ("tank_length", "tank.length", 1.175, "tank length L [m]"),
-    ("tank_breadth", "tank.breadth", 0.12, "tank breadth D [m]"),
-    ("tank_height", "tank.height", 0.3, "tank height H [m]"),
-    ("fluid_depth", "fluid.depth", 0.06, "filling depth h [m]"),
-    ("fluid_density", "fluid.density", 1000.0, "liquid density [kg/m^3]"),
-    ("fluid_viscosity", "fluid.viscosity", 0.94e-6, "kinematic viscosity nu [m^2/s]"),
-    ("roll_axis_x", "motion.roll.axis[0]", 0.5875, "roll axis x0 for the moment [m]"),
-    ("roll_axis_y", "motion.roll.axis[1]", 0.0, "roll axis y0 for the moment [m]"),
+    ("tank_length", "tank.length", float, "m", "tank length L"),
+    ("tank_breadth", "tank.breadth", float, "m", "tank breadth D"),
+    ("tank_height", "tank.height", float, "m", "tank height H"),
+    ("fluid_depth", "fluid.depth", float, "m", "filling depth h"),
+    ("fluid_density", "fluid.density", float, "kg/m3", "liquid density"),
+    ("fluid_viscosity", "fluid.viscosity", float, "m2/s", "kinematic viscosity nu"),
+    ("roll_axis_x", "motion.roll.axis[0]", float, "m", "roll axis x0 for the moment"),
+    ("roll_axis_y", "motion.roll.axis[1]", float, "m", "roll axis y0 for the moment"),
 )
 MODAL_PARAMETERS = TANK_PARAMETERS + (
-    ("modes", "modal.modes", 32, "number of modes N"),
-    ("solver_step", "modal.dt", 0.0, "RK4 step [s]; 0: automatic 0.25/omega_N"),
-    ("steepness_limit", "modal.steepness_limit", 1.0, "max |d eta/dx| of the validity monitor"),
+    ("modes", "modal.modes", int, "", "number of modes N"),
+    ("solver_step", "modal.dt", float, "s", "RK4 step; 0: automatic 0.25/omega_N"),
+    ("steepness_limit", "modal.steepness_limit", float, "", "max |d eta/dx| of the validity monitor"),
 )
 
 SPH_PARAMETERS = TANK_PARAMETERS + (
-    ("resolution", "sph.resolution", 10.0, "particles over the depth, h/dx"),
-    ("sph_viscosity", "sph.viscosity", 2.4e-4, "SPH viscosity nu_sph [m^2/s]"),
-    ("eps_over_dx", "sph.eps_over_dx", 2.0, "smoothing length / particle spacing"),
-    ("cfl", "sph.cfl", 1.5, "CFL number, dt = cfl eps/c0"),
-    ("sound_speed", "sph.sound_speed", 0.0, "c0 [m/s]; 0: 10 sqrt(gravity_bound h)"),
-    ("gravity_bound", "sph.gravity_bound", 9.81, "largest effective gravity of the motion [m/s^2]"),
-    ("walls", "sph.walls", "ghosts", "wall treatment: ghosts (fixed ghosts) or mirror (mirror particles)"),
-    ("shifting", "sph.shifting", 0, "1: delta-plus-SPH particle shifting and tensile instability control"),
-    ("with_roll", "motion.roll", 0, "1: evaluate the rotational body-force terms"),
-    ("block_width", "sph.block[0]", 0.0, "dam-break block width [m]; 0: a layer of depth h"),
-    ("block_height", "sph.block[1]", 0.0, "dam-break block height [m]"),
-    ("snapshot_interval", "sph.snapshot_interval", 0.0, "VTK snapshot interval [s]; 0: none"),
-    ("settle", "sph.settle", 0.5, "damped settling of a layer at rest before t = 0 [s]"),
-    ("snapshot_dir", "sph.snapshot_dir", "", "folder of the VTK snapshots"),
+    ("resolution", "sph.resolution", float, "", "particles over the depth, h/dx"),
+    ("sph_viscosity", "sph.viscosity", float, "m2/s", "SPH viscosity nu_sph"),
+    ("eps_over_dx", "sph.eps_over_dx", float, "", "smoothing length / particle spacing"),
+    ("cfl", "sph.cfl", float, "", "CFL number, dt = cfl eps/c0"),
+    ("sound_speed", "sph.sound_speed", float, "m/s", "c0; 0: 10 sqrt(gravity_bound h)"),
+    ("gravity_bound", "sph.gravity_bound", float, "m/s2", "largest effective gravity of the motion"),
+    ("walls", "sph.walls", str, "", "wall treatment: ghosts (fixed ghosts) or mirror (mirror particles)"),
+    ("shifting", "sph.shifting", int, "", "1: delta-plus-SPH particle shifting and tensile instability control"),
+    ("with_roll", "motion.roll", int, "", "1: evaluate the rotational body-force terms"),
+    ("block_width", "sph.block[0]", float, "m", "dam-break block width; 0: a layer of depth h"),
+    ("block_height", "sph.block[1]", float, "m", "dam-break block height"),
+    ("snapshot_interval", "sph.snapshot_interval", float, "s", "VTK snapshot interval; 0: none"),
+    ("settle", "sph.settle", float, "s", "damped settling of a layer at rest before t = 0"),
+    ("snapshot_dir", "sph.snapshot_dir", str, "", "folder of the VTK snapshots"),
 )
+DEFAULT_SCENE = "lr1"  # the FMUs' start values and default experiment: `slosh run lr1`
+
+# units of the inputs and outputs (FMI UnitDefinitions; "" : dimensionless)
+UNITS = {"sway": "m", "sway_vel": "m/s", "sway_acc": "m/s2", "heave": "m", "heave_vel": "m/s",
+         "heave_acc": "m/s2", "roll": "rad", "roll_rate": "rad/s", "roll_acc": "rad/s2",
+         "eta_095": "m", "eta_099": "m", "eta_100": "m", "force_x": "N", "force_y": "N", "moment": "N.m",
+         "time_step": "s", "time_step_min": "s", "rho_min": "kg/m3", "rho_max": "kg/m3", "kinetic_energy": "J"}
 DIAGNOSTIC_OUTPUTS = ("particles", "time_step", "time_step_min", "rho_min", "rho_max", "kinetic_energy", "mach",
                       "steps", "wall_reflections")
 
 
 def parameter_name(params, field: str) -> str:
     """FMU parameter behind a scene field (for error messages), or the field itself."""
-    for name, f, _, _ in params:
+    for name, f, *_ in params:
         if field == f or field == f.split("[")[0]:
             return name
     return field
@@ -117,3 +124,27 @@ def motion_section(p) -> dict:
     if "roll" in d:
         d["roll"]["axis"] = [p["roll_axis_x"], p["roll_axis_y"]]
     return d
+
+
+def default_values() -> dict:
+    """Start values of every FMU parameter: those the master sets for the default scene."""
+    from slosh.scene import load_scene
+
+    scene = load_scene(DEFAULT_SCENE)
+    return {**motion_values(scene), **modal_values(scene), **sph_values(scene)}
+
+
+def default_experiment():
+    """(start, stop, step) [s] of the default scene's run."""
+    from slosh.scene import load_scene
+
+    run = load_scene(DEFAULT_SCENE).run
+    return 0.0, run.t_end, run.comm_step
+
+
+def unit_of(name: str) -> str:
+    """Unit of an FMU variable ("" if dimensionless or not known)."""
+    for n, _, _, unit, _ in MOTION_PARAMETERS + SPH_PARAMETERS + MODAL_PARAMETERS:
+        if n == name:
+            return unit
+    return UNITS.get(name, "")

@@ -18,6 +18,42 @@ def test_both_fmus_validate(fmus):
         assert problems == [], (name, problems)
 
 
+def test_default_parameters_reproduce_the_default_scene(fmus):
+    """TankMotion and ModalSloshing left at their start values (no parameter
+    set by the host), coupled Gauss-Seidel at the default experiment's step,
+    give `slosh run lr1` to the last bit; every Real variable with a unit
+    carries it, and the default experiment is lr1's run."""
+    from fmpy import read_model_description
+
+    from fmus.parameters import KINEMATICS
+    from fmus.slave import Slave
+
+    md = read_model_description(str(fmus["ModalSloshing"]))
+    units = {v.name: v.unit for v in md.modelVariables}
+    assert (units["fluid_depth"], units["moment"], units["roll_acc"], units["fluid_viscosity"]) == \
+        ("m", "N.m", "rad/s2", "m2/s") and {u.name for u in md.unitDefinitions} >= {"m", "N", "N.m", "rad/s2"}
+    ex = md.defaultExperiment
+    assert (float(ex.startTime), float(ex.stopTime), float(ex.stepSize)) == (0.0, 60.0, 0.01)
+    ref = cosimulate(load_scene("lr1", ["run.t_end=3.0"]), fmus)
+    mo, so = Slave(fmus["TankMotion"], "default_motion"), Slave(fmus["ModalSloshing"], "default_modal")
+    mo.initialize(0.0, 3.0, {})
+    so.initialize(0.0, 3.0, {})
+    rows = []
+    for k in range(301):
+        if k == 0:
+            so.set(dict(zip(KINEMATICS, mo.get(KINEMATICS))))
+        rows.append(so.get(["eta_095", "eta_099", "eta_100", "moment"]))
+        if k < 300:
+            h = 3.0 - k * 0.01 if k == 299 else 0.01  # the master lands the last step on t_end
+            mo.step(k * 0.01, h)
+            so.set(dict(zip(KINEMATICS, mo.get(KINEMATICS))))
+            so.step(k * 0.01, h)
+    mo.close()
+    so.close()
+    want = np.column_stack([ref.signal(f"modal.{v}") for v in ("eta_095", "eta_099", "eta_100", "moment")])
+    assert np.abs(want).max() > 1e-3 and np.array_equal(np.array(rows), want)
+
+
 def held_time(scene, k):
     """Time of the motion the solvers hold over step k (fmus/master.py coupling)."""
     return (k + 1 if scene.run.coupling == "gauss-seidel" else k) * scene.run.comm_step
