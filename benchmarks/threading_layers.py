@@ -2,8 +2,8 @@
 process (as the two chains of a Dask sweep, or a user's two jobs, run).
 
 Each case runs `slosh run lr1 --solvers sph --t-end 2 --set sph.resolution=5`
-in a subprocess with NUMBA_THREADING_LAYER forced (and OMP_WAIT_POLICY for
-omp), and records the time to its last line of output (the run's summary)
+in a subprocess with NUMBA_THREADING_LAYER forced (and OMP_WAIT_POLICY or
+GOMP_SPINCOUNT for omp), and records the time to its last line of output (the run's summary)
 and the time from there to the process's exit; a process that has not
 exited `--exit-limit` seconds after its last line is killed and counted as
 hung (numba's TBB layer has deadlocked in tbb::finalize at exit here).
@@ -27,8 +27,9 @@ from common import write_results
 ROOT = Path(__file__).resolve().parent.parent
 COMMAND = ["-m", "slosh.cli", "run", "lr1", "--solvers", "sph", "--t-end", "2", "--set", "sph.resolution=5",
            "--set", "output.plots=false"]
-CASES = [("omp", {}), ("omp", {"OMP_WAIT_POLICY": "PASSIVE"}), ("omp", {"OMP_WAIT_POLICY": "ACTIVE"}),
-         ("workqueue", {}), ("tbb", {})]  # omp with {}: libgomp's default wait policy
+# omp {}: slosh's choice (sph_core/threads.py: GOMP_SPINCOUNT=1000); 300000 is libgomp's own default
+CASES = [("omp", {}), ("omp", {"GOMP_SPINCOUNT": "300000"}), ("omp", {"OMP_WAIT_POLICY": "PASSIVE"}),
+         ("omp", {"OMP_WAIT_POLICY": "ACTIVE"}), ("workqueue", {}), ("tbb", {})]
 
 
 def tbb_env() -> dict:
@@ -43,7 +44,7 @@ def run_once(layer, extra, out_dir, exit_limit):
     """(seconds to the last line, seconds from it to exit or None if hung, return code).
     The last line is the run's `comparison:` line; a process still alive
     exit_limit seconds after it is killed (hung)."""
-    env = {k: v for k, v in os.environ.items() if k != "OMP_WAIT_POLICY"}
+    env = {k: v for k, v in os.environ.items() if k not in ("OMP_WAIT_POLICY", "GOMP_SPINCOUNT")}
     env = {**env, **tbb_env(), "NUMBA_THREADING_LAYER": layer, **extra}
     t0 = time.perf_counter()
     p = subprocess.Popen([sys.executable, *COMMAND, "--out", str(out_dir)], cwd=ROOT, env=env,
