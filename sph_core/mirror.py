@@ -99,20 +99,14 @@ def reflect_into_tank(s, L, H):
     reversed if it points out. Returns the number of reflections."""
     n = 0
     for i in range(s.shape[1]):
-        if s[0, i] < 0.0:
-            s[0, i] = -s[0, i]
-            s[2, i] = abs(s[2, i])
-            n += 1
-        elif s[0, i] > L:
-            s[0, i] = 2.0 * L - s[0, i]
-            s[2, i] = -abs(s[2, i])
-            n += 1
-        if s[1, i] < 0.0:
-            s[1, i] = -s[1, i]
-            s[3, i] = abs(s[3, i])
-            n += 1
-        elif s[1, i] > H:
-            s[1, i] = 2.0 * H - s[1, i]
-            s[3, i] = -abs(s[3, i])
-            n += 1
+        for a in range(2):  # a = 0: x in [0, L], velocity row 2; a = 1: y in [0, H], row 3
+            top = L if a == 0 else H
+            if s[a, i] < 0.0:
+                s[a, i] = -s[a, i]
+                s[a + 2, i] = abs(s[a + 2, i])
+                n += 1
+            elif s[a, i] > top:
+                s[a, i] = 2.0 * top - s[a, i]
+                s[a + 2, i] = -abs(s[a + 2, i])
+                n += 1
     return n
