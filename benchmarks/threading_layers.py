@@ -40,20 +40,18 @@ def tbb_env() -> dict:
     return {"LD_LIBRARY_PATH": os.pathsep.join(filter(None, [str(lib), os.environ.get("LD_LIBRARY_PATH")]))}
 
 
-def run_once(layer, extra, out_dir, exit_limit):
-    """(seconds to the last line, seconds from it to exit or None if hung, return code).
-    The last line is the run's `comparison:` line; a process still alive
-    exit_limit seconds after it is killed (hung)."""
-    env = {k: v for k, v in os.environ.items() if k not in ("OMP_WAIT_POLICY", "GOMP_SPINCOUNT")}
-    env = {**env, **tbb_env(), "NUMBA_THREADING_LAYER": layer, **extra}
+def time_to_exit(argv, env, exit_limit, marker="comparison:"):
+    """Run argv; return (seconds to its line containing `marker` or None if it
+    printed none, seconds from
+    that line to its exit or None if it was still alive exit_limit seconds
+    after it (killed: hung), return code)."""
     t0 = time.perf_counter()
-    p = subprocess.Popen([sys.executable, *COMMAND, "--out", str(out_dir)], cwd=ROOT, env=env,
-                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    p = subprocess.Popen(argv, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
     last = []
 
     def read():
         for line in p.stdout:
-            if "comparison:" in line:
+            if marker in line:
                 last.append(time.perf_counter())
 
     reader = threading.Thread(target=read, daemon=True)
@@ -65,17 +63,27 @@ def run_once(layer, extra, out_dir, exit_limit):
             hung = True
             p.kill()
     p.wait()
+    reader.join(timeout=5)
     end = time.perf_counter()
-    t_last = last[0] if last else end
-    return t_last - t0, None if hung else end - t_last, p.returncode
+    if not last:
+        return None, None if hung else 0.0, p.returncode
+    return last[0] - t0, None if hung else end - last[0], p.returncode
+
+
+def run_once(layer, extra, out_dir, exit_limit):
+    """time_to_exit of the SPH run with the layer (and wait policy) forced."""
+    env = {k: v for k, v in os.environ.items() if k not in ("OMP_WAIT_POLICY", "GOMP_SPINCOUNT")}
+    env = {**env, **tbb_env(), "NUMBA_THREADING_LAYER": layer, **extra}
+    return time_to_exit([sys.executable, *COMMAND, "--out", str(out_dir)], env, exit_limit)
 
 
 def measure(layer, extra, beside, exit_limit):
     with tempfile.TemporaryDirectory() as tmp:
         other = None
         if beside:  # a second SPH process on the same cores, started first and kept running
-            other = subprocess.Popen([sys.executable, *COMMAND[:-4], "--t-end", "30", "--set", "sph.resolution=8",
-                                      "--set", "output.plots=false", "--out", str(Path(tmp) / "other")],
+            longer = [*COMMAND[:COMMAND.index("--t-end")], "--t-end", "30", "--set", "sph.resolution=8",
+                      "--set", "output.plots=false"]
+            other = subprocess.Popen([sys.executable, *longer, "--out", str(Path(tmp) / "other")],
                                      cwd=ROOT, env={**os.environ, "NUMBA_THREADING_LAYER": "omp"},
                                      stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
             time.sleep(8.0)  # past its compile
@@ -99,7 +107,8 @@ def main():
             for r in range(args.repeats):
                 t_out, t_exit, code = measure(layer, extra, beside, args.exit_limit)
                 row = {"layer": layer, **extra, "beside_second_sph": beside, "repeat": r,
-                       "to_last_output_s": round(t_out, 2), "exit_after_s": None if t_exit is None else round(t_exit, 2),
+                       "to_last_output_s": None if t_out is None else round(t_out, 2),
+                       "exit_after_s": None if t_exit is None else round(t_exit, 2),
                        "hung": t_exit is None, "returncode": code}
                 rows.append(row)
                 print(row, flush=True)

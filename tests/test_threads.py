@@ -11,7 +11,6 @@ import os
 import signal
 import subprocess
 import sys
-import threading
 import time
 from pathlib import Path
 
@@ -62,27 +61,15 @@ def test_tbb_is_importable_but_not_chosen():
 
 
 def test_sph_run_exits_after_its_last_output_beside_busy_cores(tmp_path, busy_cores):
-    p = subprocess.Popen([*RUN, "--t-end", "0.5", "--out", str(tmp_path)], cwd=ROOT, env=_env(),
-                         stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
-    last = []
-
-    def read():
-        for line in p.stdout:
-            if "comparison:" in line:
-                last.append(time.perf_counter())
-
-    reader = threading.Thread(target=read, daemon=True)
-    reader.start()
+    sys.path.insert(0, str(ROOT / "benchmarks"))
     try:
-        p.wait(timeout=300)
-    except subprocess.TimeoutExpired:
-        p.kill()
-        p.wait()
-    end = time.perf_counter()
-    reader.join(timeout=5)
-    assert last, "the run printed its summary"
-    print(f"MEASURED exit {end - last[0]:.2f} s after the last output, with busy cores")
-    assert p.returncode == 0 and end - last[0] < EXIT_BOUND
+        from threading_layers import time_to_exit
+    finally:
+        sys.path.remove(str(ROOT / "benchmarks"))
+    t_out, t_exit, code = time_to_exit([*RUN, "--t-end", "0.5", "--out", str(tmp_path)], _env(), EXIT_BOUND)
+    assert t_out is not None, "the run printed its summary"
+    print(f"MEASURED exit {t_exit} s after the last output ({t_out:.1f} s to it), with busy cores")
+    assert code == 0 and t_exit is not None, f"still running {EXIT_BOUND} s after its last output"
 
 
 def test_one_sigint_stops_an_sph_run_beside_busy_cores(tmp_path, busy_cores):
