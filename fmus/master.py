@@ -186,7 +186,7 @@ def cosimulate(scene, fmu_paths: dict, signals_csv=None, t_end=None, progress=No
 
         def feed_solvers():
             kin = dict(zip(KINEMATICS, motion.get(KINEMATICS)))
-            for sl in guard.running():
+            for sl in guard.running().values():
                 sl.set(kin)
 
         for k in range(k_start, n_steps + 1):
@@ -221,9 +221,8 @@ def cosimulate(scene, fmu_paths: dict, signals_csv=None, t_end=None, progress=No
             motion.step(t, h)
             if coupling == "gauss-seidel":
                 feed_solvers()
-            for name, sl, _ in slaves[1:]:
-                if sl in guard.running():
-                    guard.step(name, t, h)
+            for name in guard.running():
+                guard.step(name, t, h)
             progress.update(t + h)
         if result.completed and ckpt is not None and ckpt.exists():
             ckpt.unlink()
@@ -231,7 +230,8 @@ def cosimulate(scene, fmu_paths: dict, signals_csv=None, t_end=None, progress=No
         result.completed, result.message = False, str(exc)
     except OSError as exc:  # a full disk, a vanished folder: stop, keep what reached the disk
         result.completed = False
-        result.output_error = (f"writing {exc.filename or signals_csv} failed at t = {result.time[-1] if result.rows else t0:.6g} s: "
+        t_last = result.time[-1] if result.rows else t0
+        result.output_error = (f"writing {exc.filename or signals_csv} failed at t = {t_last:.6g} s: "
                                f"{exc.strerror or exc}; what reached the disk before is kept")
         result.message = result.output_error
     finally:
@@ -253,9 +253,10 @@ class Validity:
     def __init__(self, result: RunResult, solvers: dict, action: str, notify):
         self.result, self.solvers, self.action, self.notify = result, solvers, action, notify
 
-    def running(self) -> list:
+    def running(self) -> dict:
+        """name -> Slave of the solvers still stepped."""
         stopped = set(self.result.stopped)
-        return [sl for name, sl in self.solvers.items() if name not in stopped]
+        return {name: sl for name, sl in self.solvers.items() if name not in stopped}
 
     def _raise(self, name, t, reason, action):
         flag = Flag(name, float(t), reason, action)

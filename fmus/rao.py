@@ -55,6 +55,18 @@ def parse_range(text: str):
     return start + step * np.arange(n)
 
 
+def check_settings(n_periods: int, window: int, tol: float, workers=None) -> None:
+    """The sweep's settings, each checked under its CLI option's name, in the
+    order they depend on each other (ValueError: one line)."""
+    for option, value, ok, allowed in (
+            ("--periods", n_periods, n_periods >= 2, ">= 2"),
+            ("--window", window, 1 <= window < n_periods, f"in [1, --periods = {n_periods})"),
+            ("--tol", tol, 0 < tol < 1, "in (0, 1)"),
+            ("--workers", workers, workers is None or workers >= 1, ">= 1")):
+        if not ok:
+            raise ValueError(f"{option}: = {value!r} is out of range: allowed {allowed}")
+
+
 @dataclass(frozen=True)
 class PointSpec:
     """One frequency of a sweep, everything a worker needs (picklable)."""
@@ -276,10 +288,7 @@ def sweep(scene, ratios, direction="up", out_dir=".", n_periods=300, window=5, s
         raise ValueError(f"--solver must be one of {list(SOLVERS)}, got {solver!r}")
     if scene.motion.sway is None or scene.motion.table is not None:
         raise ValueError("slosh rao sweeps the sway frequency: the scene needs [motion.sway]")
-    if not (1 <= window < n_periods):
-        raise ValueError(f"--window must be in [1, --periods = {n_periods}), got {window}")
-    if not (0 < tol < 1):
-        raise ValueError(f"--tol must be in (0, 1), got {tol}")
+    check_settings(n_periods, window, tol, workers)
     swept = ("name", "plots", "motion.sway.omega", "motion.sway.omega_ratio")  # fields that do not change a point
     identity = {**{k: v for k, v in flatten(scene.to_dict()).items() if k not in swept and not k.startswith("run.")},
                 "--solver": solver, "--periods": n_periods, "--window": window, "--tol": tol}

@@ -159,12 +159,9 @@ def exit_status(result, interrupted: bool) -> int:
 
 
 def cmd_rao(args):
-    from fmus.rao import SweepInterrupted, parse_range, sweep
+    from fmus.rao import SweepInterrupted, check_settings, parse_range, sweep
 
-    _allowed("--periods", args.periods, args.periods >= 2, ">= 2")
-    _allowed("--window", args.window, 1 <= args.window < args.periods, f"in [1, --periods = {args.periods})")
-    _allowed("--tol", args.tol, 0 < args.tol < 1, "in (0, 1)")
-    _allowed("--workers", args.workers, args.workers is None or args.workers >= 1, ">= 1")
+    check_settings(args.periods, args.window, args.tol, args.workers)  # sweep() checks them again, as a library
     _check_scheduler(args.scheduler)
     ratios = parse_range(args.omega_ratio)
     scene = _scene(args)
