@@ -51,13 +51,14 @@ def build_helper(tmp: Path) -> Path:
 def child(variant: str, steps: int, lib: str) -> None:
     """Run inside valgrind: warm up, then `steps` counted communication steps."""
     from motion import Motion
-    from slosh.scene import load_scene
+    from scene import load_scene
+    from scene.solvers import sph_config
     from sph_core import SPHSolver
 
     overrides, probes = VARIANTS[variant.removesuffix("_again")]
     scene = load_scene("lr1", ["sph.resolution=5", "sph.settle=0.0"] + overrides)
     L = scene.tank.length
-    s = SPHSolver(scene.sph_config(), [0.95 * L, 0.99 * L, L] if probes else ())
+    s = SPHSolver(sph_config(scene), [0.95 * L, 0.99 * L, L] if probes else ())
     m = Motion(scene.motion_config())
     s.advance(0.0, 0.01, m(0.0))
     s.elevations()

@@ -16,13 +16,14 @@ from modal_core import ModalConfig, ModalSolver
 from modal_core.coefficients import ModalCoefficients
 from modal_core.rhs import rhs, sums_work
 from motion import Motion
-from slosh.scene import load_scene
+from scene import load_scene
+from scene.solvers import modal_config
 
 
 def rhs_cost(modes: int, sums: str, repeats: int) -> float:
     """Seconds per right-hand side (fastest of 5 batches)."""
     scene = load_scene("lr1")
-    cfg = scene.modal_config()
+    cfg = modal_config(scene)
     c = ModalCoefficients(ModalConfig(**{**cfg.__dict__, "modes": modes}))
     y = np.random.default_rng(0).normal(scale=1e-3, size=2 * modes)
     out, work, fw = np.zeros(2 * modes), np.zeros(2 * modes), sums_work(modes, sums)
@@ -44,7 +45,7 @@ def run_difference(modes: int) -> dict:
     t_end = scene.motion.ramp_duration + 4 * 2 * np.pi / scene.motion.sway.omega
     out = {}
     for sums in ("direct", "fft"):
-        s = ModalSolver(ModalConfig(**{**scene.modal_config().__dict__, "sums": sums}))
+        s = ModalSolver(ModalConfig(**{**modal_config(scene).__dict__, "sums": sums}))
         comm, eta = 0.01, []
         for k in range(int(round(t_end / comm))):
             s.advance(k * comm, comm, motion(k * comm))

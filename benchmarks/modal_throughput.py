@@ -11,7 +11,7 @@ import numpy as np
 from common import write_results
 from fmus.rao import parse_range, sweep
 from modal_core import ModalConfig, ModalSolver
-from slosh.scene import load_scene
+from scene import load_scene
 
 
 def step_cost(n_modes, repeats=2000):

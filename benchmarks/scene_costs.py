@@ -20,7 +20,8 @@ import time
 from pathlib import Path
 
 from common import write_results
-from slosh.scene import load_scene
+from scene import load_scene
+from scene.solvers import sph_config
 
 LR1 = ["sph.resolution=5", "sph.settle=0.0"]
 
@@ -31,7 +32,7 @@ def sph_steps(overrides, steps, probes=False):
     from sph_core import SPHSolver
 
     scene = load_scene("lr1", LR1 + overrides)
-    s = SPHSolver(scene.sph_config(), [0.95 * 1.175, 0.99 * 1.175, 1.175] if probes else ())
+    s = SPHSolver(sph_config(scene), [0.95 * 1.175, 0.99 * 1.175, 1.175] if probes else ())
     m = Motion(scene.motion_config())
     s.advance(0.0, 0.01, m(0.0))  # warm
     t0 = time.perf_counter()
@@ -77,9 +78,10 @@ def fresh_process(code: str, env=None) -> dict:
 FIRST_STEP = """
 import json, time
 t0 = time.perf_counter()
-from slosh.scene import load_scene
+from scene import load_scene
+from scene.solvers import sph_config
 from sph_core import SPHSolver
-s = SPHSolver(load_scene('lr1', ['sph.resolution=5', 'sph.settle=0.0']).sph_config(), [1.175])
+s = SPHSolver(sph_config(load_scene('lr1', ['sph.resolution=5', 'sph.settle=0.0'])), [1.175])
 import numpy as np
 s.advance(0.0, s.dt, np.zeros(9)); s.elevations(); s.loads()
 print(json.dumps({"seconds": time.perf_counter() - t0}))
@@ -88,7 +90,7 @@ FIRST_FMU_STEP = """
 import json, sys, time
 from fmus.parameters import sph_values
 from fmus.slave import Slave
-from slosh.scene import load_scene
+from scene import load_scene
 t0 = time.perf_counter()
 sl = Slave(sys.argv[1] if len(sys.argv) > 1 else %r, 'sph')
 sl.initialize(0.0, 1.0, sph_values(load_scene('lr1', ['sph.resolution=5', 'sph.settle=0.0']), ''))
@@ -99,7 +101,7 @@ MODAL_ONLY = """
 import json, sys, tempfile
 from fmus.build import build_fmus
 from fmus.master import cosimulate
-from slosh.scene import load_scene
+from scene import load_scene
 tmp = tempfile.mkdtemp()
 paths = build_fmus(tmp, ['TankMotion', 'ModalSloshing'])
 cosimulate(load_scene('lr1', ['run.t_end=1.0']), paths)

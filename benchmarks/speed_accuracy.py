@@ -27,7 +27,8 @@ from pathlib import Path
 import numpy as np
 
 from common import mm_dam_break, mm_front_error
-from slosh.scene import load_scene
+from scene import load_scene
+from scene.solvers import modal_config, sph_config
 
 BASE = ["motion.sway.omega_ratio=0.9", "output.plots=false"]
 
@@ -43,7 +44,7 @@ def modal_series(modes, comm, t_end):
     from motion import Motion
 
     scene = load_scene("lr1", BASE + [f"modal.modes={modes}"])
-    s, m = ModalSolver(scene.modal_config()), Motion(scene.motion_config())
+    s, m = ModalSolver(modal_config(scene)), Motion(scene.motion_config())
     n = int(round(t_end / comm))
     t = comm * np.arange(n + 1)
     eta = np.empty(n + 1)
@@ -62,7 +63,7 @@ def sph_series(resolution, t_end):
 
     scene = load_scene("lr1", BASE + [f"sph.resolution={resolution}"])
     t0 = time.perf_counter()
-    s, m = SPHSolver(scene.sph_config(), [0.95 * scene.tank.length]), Motion(scene.motion_config())
+    s, m = SPHSolver(sph_config(scene), [0.95 * scene.tank.length]), Motion(scene.motion_config())
     n = int(np.ceil(t_end / s.dt))
     every = max(1, int(round(0.01 / s.dt)))
     t, eta = [0.0], [s.elevations()[0]]
@@ -109,10 +110,10 @@ def main(quick=False):
     # modal and SPH communication step through the FMUs
     with tempfile.TemporaryDirectory() as tmp:
         fmus = build_fmus(tmp)
-        exact = solve_reference(scene.modal_config(), Motion(scene.motion_config()),
+        exact = solve_reference(modal_config(scene), Motion(scene.motion_config()),
                                 np.linspace(0.0, t_end, int(t_end / 0.005) + 1))
         from modal_core import ModalSolver
-        probe = ModalSolver(scene.modal_config())
+        probe = ModalSolver(modal_config(scene))
         t_ex = np.linspace(0.0, t_end, len(exact))
         eta_ex = []
         for y in exact:

@@ -12,7 +12,8 @@ import numba
 import numpy as np
 
 from common import write_results
-from slosh.scene import load_scene
+from scene import load_scene
+from scene.solvers import sph_config
 from sph_core import SPHConfig, SPHSolver
 
 
@@ -39,7 +40,7 @@ def lr1_period(resolution):
     scene = load_scene("lr1", [f"sph.resolution={resolution}", "motion.sway.omega_ratio=1.0"])
     from motion import Motion
     m = Motion(scene.motion_config())
-    s = SPHSolver(scene.sph_config(), [0.95 * scene.tank.length, 0.99 * scene.tank.length, scene.tank.length])
+    s = SPHSolver(sph_config(scene), [0.95 * scene.tank.length, 0.99 * scene.tank.length, scene.tank.length])
     period = 2 * np.pi / scene.motion.sway.omega
     dt = 0.01
     s.advance(0.0, dt, m(0.0))

@@ -1,5 +1,5 @@
 """Helpers shared by the FMU classes: variable registration, validation
-through slosh.scene, and the translation of Python errors into FMI status.
+through scene, and the translation of Python errors into FMI status.
 
 pythonfmu turns an exception escaping a callback into fmi2Fatal and drops the
 instance, so every callback that can fail goes through `guarded`: the error
@@ -25,7 +25,7 @@ from pythonfmu.enums import Fmi2Status
 
 from fmus.archive import pack, unpack
 from fmus.parameters import KINEMATICS
-from slosh.scene import G
+from scene import G
 
 
 SOLVER_OUTPUT_DESCRIPTIONS = {
@@ -40,7 +40,7 @@ SOLVER_OUTPUT_DESCRIPTIONS = {
 
 def tank_and_fluid(p):
     """Validated scene Tank and Fluid from the shared tank parameters (fmus.parameters)."""
-    from slosh.scene import fluid_from_dict, tank_from_dict
+    from scene import fluid_from_dict, tank_from_dict
 
     tank = tank_from_dict({"length": p["tank_length"], "breadth": p["tank_breadth"], "height": p["tank_height"]})
     fluid = fluid_from_dict({"depth": p["fluid_depth"], "density": p["fluid_density"],

@@ -3,14 +3,17 @@
 pythonfmu writes ModelStructure/Outputs but no InitialUnknowns; FMI 2.0
 requires every output with initial="calculated" (the default for outputs) to
 be listed there, so `fmpy validate` fails until we add them. pythonfmu has
-no units either: they are added here, with the default experiment."""
+no units either: they are added here, with the default experiment. Each
+FMU carries the project code it imports and its requirements.txt (fmus.bundle)."""
 
-import shutil
+import sys
 import tempfile
 import zipfile
 from pathlib import Path
 from xml.dom import minidom
 from xml.etree import ElementTree as ET
+
+from fmus.bundle import prepare
 
 HERE = Path(__file__).parent
 SCRIPTS = {
@@ -82,7 +85,8 @@ def _rewrite_description(fmu: Path) -> None:
 
 
 def build_fmus(out_dir, names=tuple(SCRIPTS)) -> dict:
-    """Build the named FMUs into out_dir; return {name: path}."""
+    """Build the named FMUs into out_dir, each carrying its own code
+    (fmus.bundle); return {name: path}."""
     from pythonfmu.builder import FmuBuilder
 
     out = Path(out_dir)
@@ -92,10 +96,20 @@ def build_fmus(out_dir, names=tuple(SCRIPTS)) -> dict:
         if name not in SCRIPTS:
             raise ValueError(f"unknown FMU {name!r}; available: {', '.join(SCRIPTS)}")
         with tempfile.TemporaryDirectory(prefix="slosh_fmu_") as tmp:
-            script = Path(tmp) / SCRIPTS[name]
-            shutil.copy2(HERE / SCRIPTS[name], script)
-            fmu = Path(FmuBuilder.build_FMU(script, dest=out, canGetAndSetFMUstate=True,
-                                                 canSerializeFMUstate=True))
+            entry, project_files, package = prepare(HERE / SCRIPTS[name], name, tmp)
+            try:
+                fmu = Path(FmuBuilder.build_FMU(entry, dest=out, project_files=project_files,
+                                                canGetAndSetFMUstate=True, canSerializeFMUstate=True))
+            finally:  # the builder imported the FMU class here: forget it, a host loads its own copy
+                _forget(tmp, (entry.stem, package))
         _rewrite_description(fmu)
         paths[name] = fmu
     return paths
+
+
+def _forget(folder, modules) -> None:
+    """Drop the builder's imports of a bundle from this process (sys.path and sys.modules)."""
+    while folder in sys.path:
+        sys.path.remove(folder)
+    for key in [k for k in sys.modules if any(k == m or k.startswith(m + ".") for m in modules)]:
+        del sys.modules[key]

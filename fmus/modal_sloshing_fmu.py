@@ -33,7 +33,7 @@ class ModalSloshing(Fmi2Slave):
     def exit_initialization_mode(self):
         from modal_core import ModalConfig, ModalSolver
         from modal_core.coefficients import range_warnings
-        from slosh.scene import SceneError, modal_from_dict
+        from scene import SceneError, modal_from_dict
 
         p = adapter.parameter_values(self, MODAL_PARAMETERS)
         try:

@@ -2,9 +2,9 @@
 
 The master uses it to set parameters from a scene; the FMUs use it to rebuild
 the scene sections from their parameters and validate them with
-slosh.scene, so that a host gets the same checks and messages as the CLI."""
+scene, so that a host gets the same checks and messages as the CLI."""
 
-from slosh.scene import Scene
+from scene import Scene
 
 KINEMATICS = (
     "sway", "sway_vel", "sway_acc",
@@ -128,7 +128,7 @@ def motion_section(p) -> dict:
 
 def default_values() -> dict:
     """Start values of every FMU parameter: those the master sets for the default scene."""
-    from slosh.scene import load_scene
+    from scene import load_scene
 
     scene = load_scene(DEFAULT_SCENE)
     return {**motion_values(scene), **modal_values(scene), **sph_values(scene)}
@@ -136,7 +136,7 @@ def default_values() -> dict:
 
 def default_experiment():
     """(start, stop, step) [s] of the default scene's run."""
-    from slosh.scene import load_scene
+    from scene import load_scene
 
     run = load_scene(DEFAULT_SCENE).run
     return 0.0, run.t_end, run.comm_step

@@ -33,6 +33,7 @@ import numpy as np
 
 from fmus.archive import flatten, pack, unpack, write_atomic
 from fmus.progress import Progress
+from scene.solvers import modal_config, sph_config
 
 COLUMNS = ("omega_ratio", "direction", "eta_095_max", "eta_099_max", "eta_100_max", "eta_100_min", "valid",
            "periods", "steady")
@@ -145,7 +146,7 @@ def compute_point(spec: PointSpec, previous=None, should_stop=None):
         from modal_core.observe import NOT_FINITE
         from modal_core.sweep import ModalPeriods
 
-        stepper, fatal = ModalPeriods(scene.modal_config(), scene.motion_config(), omega, x, state0), NOT_FINITE
+        stepper, fatal = ModalPeriods(modal_config(scene), scene.motion_config(), omega, x, state0), NOT_FINITE
     else:
         from sph_core.sweep import SPHPeriods
 
@@ -259,7 +260,7 @@ def _sph_config(scene, ratios):
     """SPH configuration at the highest frequency: its c0 bounds every point's gravity."""
     fast = replace(scene, motion=replace(scene.motion, sway=replace(
         scene.motion.sway, omega=float(max(ratios)) * scene.omega_r, omega_ratio=None)))
-    return fast.sph_config()
+    return sph_config(fast)
 
 
 def chains(scene, ratios, direction, solver, max_periods, window, tol, threads=0):

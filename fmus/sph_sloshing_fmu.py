@@ -43,7 +43,7 @@ class SPHSloshing(Fmi2Slave):
                                  _DESCRIPTIONS, boolean=("valid",))
 
     def exit_initialization_mode(self):
-        from slosh.scene import SceneError, sph_from_dict
+        from scene import SceneError, sph_from_dict
         from sph_core import SPHConfig, SPHSolver
 
         p = adapter.parameter_values(self, SPH_PARAMETERS)

@@ -25,7 +25,7 @@ class TankMotion(Fmi2Slave):
 
     def exit_initialization_mode(self):
         from motion import Motion
-        from slosh.scene import SceneError, motion_config, motion_from_dict
+        from scene import SceneError, motion_config, motion_from_dict
 
         try:
             values = adapter.parameter_values(self, MOTION_PARAMETERS)

@@ -1,4 +1,4 @@
-"""Typed configuration of the modal solver (ranges are checked by slosh.scene)."""
+"""Typed configuration of the modal solver (ranges are checked by scene)."""
 
 from dataclasses import dataclass
 

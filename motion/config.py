@@ -1,5 +1,5 @@
 """Typed description of a tank motion. Ranges are checked by the scene
-loader (slosh.scene), the one place where input is validated."""
+loader (scene), the one place where input is validated."""
 
 from dataclasses import dataclass, field
 from typing import Optional

@@ -36,7 +36,8 @@ def _scene(args):
     """The scene of the command line (name or file, --set and option overrides);
     each option is checked under its own name; prints the modal system's
     range warnings when the scene uses it."""
-    from slosh.scene import SOLVERS, load_scene
+    from scene import SOLVERS, load_scene
+    from scene.solvers import modal_warnings
 
     overrides = list(getattr(args, "set", None) or [])
     if getattr(args, "solvers", None):
@@ -55,7 +56,7 @@ def _scene(args):
         overrides.append(f"run.t_end={t_end!r}")
     scene = load_scene(args.scene, overrides)
     if "modal" in scene.run.solvers or getattr(args, "solver", None) == "modal":
-        for w in scene.modal_warnings():
+        for w in modal_warnings(scene):
             print(f"slosh: warning: {w}", file=sys.stderr)
     return scene
 
@@ -73,7 +74,7 @@ def _out(args, writes=(), default=None, interrupted=None):
 
 
 def cmd_scenes(args):
-    from slosh.scene import BUILTIN, read_raw
+    from scene import BUILTIN, read_raw
 
     for name in BUILTIN:
         raw, _ = read_raw(name)
@@ -366,7 +367,7 @@ def _join_values(argv, parser) -> list:
 
 
 def main(argv=None):
-    from slosh.scene import SceneError
+    from scene import SceneError
 
     argv = list(sys.argv[1:] if argv is None else argv)
     parser = build_parser()

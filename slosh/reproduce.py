@@ -16,7 +16,8 @@ from pathlib import Path
 import numpy as np
 
 from slosh import figures
-from slosh.scene import load_scene
+from scene import load_scene
+from scene.solvers import modal_config, sph_config
 
 
 @dataclass(frozen=True)
@@ -101,8 +102,8 @@ def lockstep(scene, t_end, snap_times=(), probe=0.95, profile_points=49):
 
     L = scene.tank.length
     grid = np.linspace(0.0, L, profile_points)
-    sph = SPHSolver(scene.sph_config(), np.concatenate([[probe * L], grid]))
-    modal, motion = ModalSolver(scene.modal_config()), Motion(scene.motion_config())
+    sph = SPHSolver(sph_config(scene), np.concatenate([[probe * L], grid]))
+    modal, motion = ModalSolver(modal_config(scene)), Motion(scene.motion_config())
     h = sph.dt
     n = int(math.ceil(t_end / h))
     every = max(1, int(round(0.02 / h)))
@@ -261,7 +262,7 @@ def _modal_series(scene, t_end):
     from modal_core import ModalSolver
     from motion import Motion
 
-    s, m = ModalSolver(scene.modal_config()), Motion(scene.motion_config())
+    s, m = ModalSolver(modal_config(scene)), Motion(scene.motion_config())
     dt = 0.02
     t = np.arange(0.0, t_end + 0.5 * dt, dt)
     out = np.empty_like(t)

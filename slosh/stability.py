@@ -24,7 +24,8 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from slosh.scene import load_scene
+from scene import load_scene
+from scene.solvers import modal_config, modal_warnings, sph_config
 
 GROWTH_LIMIT = 1.5  # energy growth ratio beyond which a long run counts as unbounded
 EXCESS_LIMIT = 0.05  # energy made by the scheme, of the liquid's potential energy M g h/2 above the bottom
@@ -109,8 +110,8 @@ def run_modal(case: Case, scene) -> Outcome:
     from modal_core import ModalSolver
     from motion import Motion
 
-    out = Outcome(case, warnings=scene.modal_warnings())
-    motion, solver = Motion(scene.motion_config()), ModalSolver(scene.modal_config())
+    out = Outcome(case, warnings=modal_warnings(scene))
+    motion, solver = Motion(scene.motion_config()), ModalSolver(modal_config(scene))
     T = _period(scene)
     dt, n = T / 40, int(round(case.periods * 40))
     x = [p * scene.tank.length for p in scene.probes]
@@ -145,7 +146,7 @@ def run_sph(case: Case, scene) -> Outcome:
     out = Outcome(case)
     motion = Motion(scene.motion_config())
     t0 = time.perf_counter()
-    solver = SPHSolver(scene.sph_config(), [p * scene.tank.length for p in scene.probes])
+    solver = SPHSolver(sph_config(scene), [p * scene.tank.length for p in scene.probes])
     mass0, nf = solver.mass.copy(), solver.nf
     T = _period(scene)
     n = int(math.ceil((case.seconds or case.periods * T) / solver.dt))

@@ -1,4 +1,4 @@
-"""Typed configuration of the SPH solver (ranges are checked by slosh.scene)."""
+"""Typed configuration of the SPH solver (ranges are checked by scene)."""
 
 import math
 from dataclasses import dataclass

@@ -10,7 +10,7 @@ import pytest
 from fmus.parameters import KINEMATICS, modal_values, motion_values, sph_values
 from fmus.slave import FmuStepRefused, Slave
 from slosh.cli import main
-from slosh.scene import load_scene
+from scene import load_scene
 
 pytestmark = pytest.mark.integration
 _NAMES = itertools.count()

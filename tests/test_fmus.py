@@ -6,7 +6,8 @@ from fmpy.validation import validate_fmu
 
 from fmus.master import cosimulate
 from modal_core import ModalSolver, solve_reference
-from slosh.scene import load_scene
+from scene import load_scene
+from scene.solvers import modal_config, sph_config
 
 pytestmark = pytest.mark.integration
 
@@ -64,7 +65,7 @@ def direct_modal(scene):
     motion = scene.motion_config()
     from motion import Motion
     m = Motion(motion)
-    s = ModalSolver(scene.modal_config())
+    s = ModalSolver(modal_config(scene))
     dt, n = scene.run.comm_step, int(round(scene.run.t_end / scene.run.comm_step))
     x = [p * scene.tank.length for p in (0.95, 0.99, 1.0)]
     out = [s.elevation(x)]
@@ -117,8 +118,8 @@ def test_communication_step_converges_at_first_order(fmus):
     scene = load_scene("lr1", base)
     from motion import Motion
     t_check = 4.0
-    ref = solve_reference(scene.modal_config(), Motion(scene.motion_config()), [0.0, t_check])[-1]
-    solver = ModalSolver(scene.modal_config(), ref)
+    ref = solve_reference(modal_config(scene), Motion(scene.motion_config()), [0.0, t_check])[-1]
+    solver = ModalSolver(modal_config(scene), ref)
     ref_eta = solver.elevation([0.95 * scene.tank.length])[0]
     errs = []
     steps = (0.08, 0.04, 0.02, 0.01)
@@ -158,7 +159,7 @@ def test_sph_fmu_equals_sph_core_driven_directly(fmus, tmp_path):
     r = cosimulate(scene, paths, snapshot_dir=tmp_path / "snaps")
     assert r.completed, r.message
     m = Motion(scene.motion_config())
-    s = SPHSolver(scene.sph_config(), [p * scene.tank.length for p in (0.95, 0.99, 1.0)])
+    s = SPHSolver(sph_config(scene), [p * scene.tank.length for p in (0.95, 0.99, 1.0)])
     ref = [s.elevations()]
     for k in range(30):
         s.advance(k * 0.01, 0.01, m(held_time(scene, k)))
@@ -178,7 +179,7 @@ def test_a_modal_only_run_never_imports_sph_core(fmus):
     import subprocess
     import sys
 
-    code = ("import sys; from fmus.master import cosimulate; from slosh.scene import load_scene; "
+    code = ("import sys; from fmus.master import cosimulate; from scene import load_scene; "
             f"r = cosimulate(load_scene('lr1', ['run.t_end=0.5']), {{k: r'{fmus['TankMotion']}' if k == 'TankMotion' "
             f"else r'{fmus['ModalSloshing']}' for k in ('TankMotion', 'ModalSloshing')}}); "
             "assert r.completed, r.message; "

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from fmus.rao import compute_point, chains, parse_range, steady, sweep
-from slosh.scene import load_scene
+from scene import load_scene
 
 pytestmark = pytest.mark.integration
 RATIOS = "0.8:1.3:0.04"

@@ -14,7 +14,7 @@ from fmus.master import ResumeError, cosimulate
 from fmus.parameters import KINEMATICS, modal_values, motion_values, sph_values
 from fmus.slave import Slave
 from slosh.cli import main
-from slosh.scene import load_scene
+from scene import load_scene
 
 pytestmark = pytest.mark.integration
 ROOT = Path(__file__).resolve().parents[1]

@@ -1,10 +1,10 @@
-"""slosh.scene: built-in scenes and validation before any computation."""
+"""scene: built-in scenes and validation before any computation."""
 
 import math
 
 import pytest
 
-from slosh.scene import BUILTIN, SceneError, load_scene, read_raw, scene_from_dict
+from scene import BUILTIN, SceneError, load_scene, read_raw, scene_from_dict
 
 
 @pytest.mark.parametrize("name", BUILTIN)

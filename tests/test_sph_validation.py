@@ -8,7 +8,8 @@ import pytest
 
 from modal_core import ModalSolver
 from motion import G, Motion
-from slosh.scene import load_scene
+from scene import load_scene
+from scene.solvers import modal_config, sph_config
 from sph_core import SPHConfig, SPHSolver
 
 pytestmark = pytest.mark.slow
@@ -25,7 +26,7 @@ def test_still_water_stays_still():
     away from the walls, speeds below 1% of sqrt(g h), probe elevations at
     x/L = 0.5, 0.95, 0.99 and 1 below 1% of h, no particle lost or outside."""
     scene = load_scene("still", ["sph.resolution=12"])
-    cfg = scene.sph_config()
+    cfg = sph_config(scene)
     L, h = cfg.length, cfg.depth
     s = SPHSolver(cfg, [0.5 * L, 0.95 * L, 0.99 * L, L])
     n0 = s.nf
@@ -125,8 +126,8 @@ def test_lr1_sway_matches_the_modal_system_in_the_linear_regime():
     w = scene.motion.sway.omega
     period = 2 * np.pi / w
     t_end = scene.motion.ramp_duration + 2 * period
-    sph = SPHSolver(scene.sph_config(), [0.95 * scene.tank.length])
-    modal = ModalSolver(scene.modal_config())
+    sph = SPHSolver(sph_config(scene), [0.95 * scene.tank.length])
+    modal = ModalSolver(modal_config(scene))
     dt = 0.01
     n = int(t_end / dt)
     a, b = np.empty(n), np.empty(n)

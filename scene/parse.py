@@ -1,0 +1,208 @@
+"""Scene files -> the typed Scene: every field validated here, once, before
+any computation; each bad value raises SceneError naming the field and its
+allowed range. FMU parameters set by a host go through the same functions
+(fmus.adapter builds the dicts)."""
+
+import math
+import tomllib
+from importlib import resources
+from pathlib import Path
+
+from scene.fields import Section, SceneError
+from scene.model import (BUILTIN, COUPLINGS, G, ON_INVALID, SOLVERS, SUMS, WALLS, Dof, Fluid,
+                         ModalSpec, MotionSpec, RunSpec, Scene, SphSpec, Tank, first_natural_frequency)
+
+
+def _dof(sec, omega_r, roll=False):
+    if sec is None:
+        return None
+    amp_hi = math.pi / 2 if roll else None
+    amplitude = sec.num("amplitude", lo=0.0, hi=amp_hi, lo_open=False,
+                        rng="in [0, pi/2) rad" if roll else "in [0, inf) m")
+    has_w, has_r = "omega" in sec.data, "omega_ratio" in sec.data
+    if has_w == has_r:
+        raise SceneError(sec.name("omega"), "give exactly one of omega [rad/s] or omega_ratio (to omega_r)")
+    if has_w:
+        omega, ratio = sec.num("omega", lo=0.0), None
+    else:
+        ratio = sec.num("omega_ratio", lo=0.0)
+        omega = ratio * omega_r
+    phase = sec.num("phase", 0.0)
+    return Dof(amplitude, omega, phase, ratio)
+
+
+def tank_from_dict(d) -> Tank:
+    t = d if isinstance(d, Section) else Section(d, "tank")
+    tank = Tank(t.num("length", lo=0.0), t.num("breadth", lo=0.0), t.num("height", lo=0.0))
+    t.finish()
+    return tank
+
+
+def fluid_from_dict(d, tank: Tank) -> Fluid:
+    f = d if isinstance(d, Section) else Section(d, "fluid")
+    fluid = Fluid(f.num("depth", lo=0.0, hi=tank.height, rng=f"in (0, tank.height = {tank.height:g}) m"),
+                  f.num("density", 1000.0, lo=0.0), f.num("viscosity", 1.0e-6, lo=0.0, lo_open=False))
+    f.finish()
+    return fluid
+
+
+def motion_from_dict(d, omega_r: float, default_axis) -> MotionSpec:
+    """[motion]: harmonics (omega or omega_ratio x omega_r), roll axis, ramp, or a table."""
+    m = d if isinstance(d, Section) else Section(d, "motion")
+    sway_sec, heave_sec, roll_sec = m.sub("sway"), m.sub("heave"), m.sub("roll")
+    sway, heave = _dof(sway_sec, omega_r), _dof(heave_sec, omega_r)
+    roll = _dof(roll_sec, omega_r, roll=True)
+    axis = tuple(float(a) for a in default_axis)
+    if roll_sec is not None:
+        ax = roll_sec.get("axis", list(axis))
+        if (not isinstance(ax, list) or len(ax) != 2
+                or not all(isinstance(a, (int, float)) and not isinstance(a, bool) and math.isfinite(a) for a in ax)):
+            raise SceneError("motion.roll.axis", f"must be [x0, y0], two finite numbers in m, got {ax!r}")
+        axis = (float(ax[0]), float(ax[1]))
+    for sec in (sway_sec, heave_sec, roll_sec):
+        if sec is not None:
+            sec.finish()
+    r = m.sub("ramp") or Section({}, "motion.ramp")
+    ramp_start = r.num("start", 0.0, lo=0.0, lo_open=False)
+    ramp_duration = r.num("duration", 0.0, lo=0.0, lo_open=False)
+    r.finish()
+    table = m.text("table", None)
+    if table is not None and any(x is not None for x in (sway, heave, roll)):
+        raise SceneError("motion.table", "a motion table replaces [motion.sway/heave/roll]; give one or the other")
+    m.finish()
+    return MotionSpec(sway, heave, roll, axis, ramp_start, ramp_duration, table)
+
+
+def modal_from_dict(d) -> ModalSpec:
+    md = d if isinstance(d, Section) else Section(d, "modal")
+    sums = md.text("sums", "auto")
+    if sums not in SUMS:
+        raise SceneError("modal.sums", f"must be one of {list(SUMS)}, got {sums!r}")
+    modal = ModalSpec(md.integer("modes", 32, lo=1, hi=512), md.num("dt", 0.0, lo=0.0, lo_open=False),
+                      md.num("steepness_limit", 1.0, lo=0.0), sums)
+    md.finish()
+    return modal
+
+
+def sph_from_dict(d, tank: Tank, fluid: Fluid) -> SphSpec:
+    """[sph]: resolution 2..400 (h/dx), viscosity >= 0, eps/dx in [1, 3], CFL in (0, 2]
+    (RK4 with these kernels is unstable beyond), sound speed >= 0, optional block."""
+    sp = d if isinstance(d, Section) else Section(d, "sph")
+    block = sp.get("block", [])
+    if block != [] and (not isinstance(block, list) or len(block) != 2 or not all(
+            isinstance(b, (int, float)) and not isinstance(b, bool) and math.isfinite(b) for b in block)
+            or not (0 < block[0] <= tank.length and 0 < block[1] < tank.height)):
+        raise SceneError(sp.name("block"), f"must be [width, height] with 0 < width <= tank.length = "
+                         f"{tank.length:g} and 0 < height < tank.height = {tank.height:g} m, got {block!r}")
+    spec = SphSpec(sp.num("resolution", 10.0, lo=2.0, hi=400.0, lo_open=False, hi_open=False),
+                   sp.num("viscosity", 2.4e-4, lo=0.0, lo_open=False),
+                   sp.num("eps_over_dx", 2.0, lo=1.0, hi=3.0, lo_open=False, hi_open=False),
+                   sp.num("cfl", 1.5, lo=0.0, hi=2.0, hi_open=False),
+                   sp.num("sound_speed", 0.0, lo=0.0, lo_open=False),
+                   tuple(float(b) for b in block),
+                   sp.num("snapshot_interval", 0.0, lo=0.0, lo_open=False),
+                   sp.num("settle", 0.0 if block else 0.5, lo=0.0, lo_open=False),
+                   sp.text("walls", "ghosts"), sp.boolean("shifting", False))
+    if spec.walls not in WALLS:
+        raise SceneError(sp.name("walls"), f"must be one of {list(WALLS)}, got {spec.walls!r}")
+    if block and spec.settle > 0.0:
+        raise SceneError(sp.name("settle"), "must be 0 with a dam-break block (it would collapse while settling)")
+    sp.finish()
+    return spec
+
+
+def scene_from_dict(raw: dict, base_dir=".") -> Scene:
+    """Validate a scene dictionary (parsed TOML) and build the typed Scene."""
+    top = Section(raw, "")
+    name = top.text("name", "scene")
+    top.text("description", "")
+    tank = tank_from_dict(top.sub("tank", required=True))
+    fluid = fluid_from_dict(top.sub("fluid", required=True), tank)
+    omega_r = first_natural_frequency(tank.length, fluid.depth)
+    motion = motion_from_dict(top.sub("motion") or Section({}, "motion"), omega_r, (tank.length / 2.0, 0.0))
+
+    rs = top.sub("run", required=True)
+    t_end = rs.num("t_end", lo=0.0)
+    comm = rs.num("comm_step", 0.01, lo=0.0, hi=t_end, hi_open=False,
+                  rng=f"in (0, run.t_end = {t_end:g}] s")
+    solvers = rs.get("solvers", ["modal"])
+    if (not isinstance(solvers, list) or not solvers
+            or any(s not in SOLVERS for s in solvers) or len(set(solvers)) != len(solvers)):
+        raise SceneError("run.solvers", f"must be a non-empty list of distinct names from {list(SOLVERS)}, got {solvers!r}")
+    coupling = rs.text("coupling", "gauss-seidel")
+    if coupling not in COUPLINGS:
+        raise SceneError("run.coupling", f"must be one of {list(COUPLINGS)}, got {coupling!r}")
+    checkpoint_interval = rs.num("checkpoint_interval", 10.0, lo=0.0, lo_open=False)
+    on_invalid = rs.text("on_invalid", "stop")
+    if on_invalid not in ON_INVALID:
+        raise SceneError("run.on_invalid", f"must be one of {list(ON_INVALID)}, got {on_invalid!r}")
+    rs.finish()
+
+    modal = modal_from_dict(top.sub("modal") or Section({}, "modal"))
+    sph = sph_from_dict(top.sub("sph") or Section({}, "sph"), tank, fluid)
+    pr = top.sub("probes") or Section({}, "probes")
+    probes = pr.get("x_over_L", [0.95, 0.99, 1.0])
+    if (not isinstance(probes, list) or not probes or
+            not all(isinstance(p, (int, float)) and not isinstance(p, bool) and 0.0 <= p <= 1.0 for p in probes)):
+        raise SceneError("probes.x_over_L", f"must be a non-empty list of numbers in [0, 1], got {probes!r}")
+    pr.finish()
+    out = top.sub("output") or Section({}, "output")
+    plots = out.boolean("plots", True)
+    out.finish()
+    top.finish()
+
+    run = RunSpec(t_end, comm, tuple(solvers), coupling, checkpoint_interval, on_invalid)
+    scene = Scene(name, tank, fluid, motion, run, modal, sph, tuple(float(p) for p in probes), plots, str(base_dir))
+    if motion.table is not None:
+        tab = scene.motion_config().table
+        if t_end > tab.time[-1]:
+            raise SceneError("run.t_end", f"= {t_end:g} s lies beyond the end of the motion table ({tab.time[-1]:g} s)")
+    geff, when = scene.min_effective_gravity()
+    if geff <= 0.0:
+        where = "motion.table" if motion.table is not None else "motion.heave.amplitude"
+        raise SceneError(where, f"the effective gravity normal to the tank bottom reaches {geff:.3g} m/s^2 "
+                         f"at t = {when:.4g} s: the liquid would leave the bottom, which neither solver models; "
+                         f"allowed: g cos(theta) + heave_acc cos(theta) - sway_acc sin(theta) > 0 "
+                         f"(harmonic heave: amplitude omega^2 < g = {G} m/s^2)")
+    return scene
+
+
+def apply_override(raw: dict, assignment: str) -> None:
+    """Apply one --set key.path=value (value in TOML syntax; bare words are strings)."""
+    if "=" not in assignment:
+        raise SceneError(assignment, "--set needs key.path=value")
+    key, value = assignment.split("=", 1)
+    parts = key.strip().split(".")
+    try:
+        parsed = tomllib.loads(f"v = {value.strip()}")["v"]
+    except tomllib.TOMLDecodeError:
+        parsed = value.strip()
+    node = raw
+    for p in parts[:-1]:
+        node = node.setdefault(p, {})
+        if not isinstance(node, dict):
+            raise SceneError(key, "is not a table in this scene")
+    node[parts[-1]] = parsed
+
+
+def read_raw(name_or_path: str):
+    """Return (raw dict, base_dir) of a built-in scene name or a TOML file path."""
+    if name_or_path in BUILTIN:
+        folder = resources.files(__package__).joinpath("builtin")
+        text, base = folder.joinpath(f"{name_or_path}.toml").read_text(), str(folder)
+    else:
+        path = Path(name_or_path)
+        if not path.is_file():
+            raise SceneError("scene", f"{name_or_path!r} is neither a built-in scene ({', '.join(BUILTIN)}) nor a file")
+        text, base = path.read_text(), str(path.parent)
+    try:
+        return tomllib.loads(text), base
+    except tomllib.TOMLDecodeError as exc:
+        raise SceneError("scene", f"{name_or_path}: invalid TOML: {exc}") from None
+
+
+def load_scene(name_or_path: str, overrides=()) -> Scene:
+    raw, base = read_raw(name_or_path)
+    for a in overrides:
+        apply_override(raw, a)
+    return scene_from_dict(raw, base)

@@ -1,0 +1,135 @@
+"""FMUs that carry their own code (fmus.bundle): they run in an interpreter
+without slosh, with the same signals as `slosh run` bit for bit; a missing
+package is named with its install command; the bundled code wins over an
+installed slosh. The bare interpreter is benchmarks/bare_env.py: the
+installed files of numpy, numba, scipy and fmpy (with their dependencies)
+linked into one folder, run in isolated mode."""
+
+import ast
+import json
+import subprocess
+import sys
+import zipfile
+from pathlib import Path
+
+import pytest
+
+from fmus.bundle import ROOT, BundleError, closure, prepare
+
+sys.path.insert(0, str(ROOT / "benchmarks"))
+from bare_env import bare_python, make_site  # noqa: E402
+
+REQUIREMENTS = ["numpy", "numba", "scipy"]
+
+
+def _bundled(tmp_path, script):
+    entry, (pkg, req), package = prepare(ROOT / "fmus" / script, script, tmp_path / script)
+    modules = {str(p.relative_to(pkg)) for p in pkg.rglob("*.py")}
+    return entry, pkg, req.read_text().split(), package, modules
+
+
+def test_each_fmu_carries_what_it_imports_and_no_more(tmp_path):
+    _, _, req, _, motion = _bundled(tmp_path, "tank_motion_fmu.py")
+    _, _, _, _, modal = _bundled(tmp_path, "modal_sloshing_fmu.py")
+    _, pkg, _, _, sph = _bundled(tmp_path, "sph_sloshing_fmu.py")
+    assert "motion/ramp.py" in motion and "scene/parse.py" in motion
+    assert not any(m.startswith(("modal_core/", "sph_core/", "slosh/")) for m in motion)
+    assert "modal_core/solver.py" in modal and not any(m.startswith("sph_core/") for m in modal)
+    assert "sph_core/solver.py" in sph and not any(m.startswith("modal_core/") for m in sph)
+    assert "scene/solvers.py" not in motion | modal | sph  # the CLI's bridge to the solver configs
+    assert (pkg / "scene" / "builtin" / "lr1.toml").is_file()  # default parameters come from lr1
+    # the ranges are those slosh declares (pyproject.toml dependencies)
+    assert sorted(r.split("<")[0].split(">")[0] for r in req) == sorted(REQUIREMENTS)
+    assert all("<" in r and ">=" in r for r in req)
+
+
+def test_every_project_import_is_rewritten(tmp_path):
+    entry, pkg, _, package, _ = _bundled(tmp_path, "sph_sloshing_fmu.py")
+    for path in [entry, *pkg.rglob("*.py")]:
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.level == 0:
+                assert node.module.split(".")[0] not in ("motion", "modal_core", "sph_core", "scene", "fmus", "slosh"), \
+                    f"{path}:{node.lineno} imports {node.module}"
+    assert entry.read_text().count(f"import {package}  #") == 1
+
+
+def test_a_module_that_imports_the_cli_is_refused(tmp_path):
+    script = tmp_path / "bad_fmu.py"
+    script.write_text("from slosh.cli import main\n")
+    with pytest.raises(BundleError, match="imports slosh.cli, which an FMU may not carry"):
+        closure(script)
+
+
+@pytest.fixture(scope="module")
+def site(tmp_path_factory):
+    return make_site(tmp_path_factory.mktemp("bare_site"), REQUIREMENTS)
+
+
+@pytest.mark.integration
+@pytest.mark.parametrize("solver, overrides", [
+    ("modal", ["run.t_end=2.0"]),
+    ("sph", ["run.t_end=0.3", "sph.resolution=4", "run.solvers=['sph']"]),
+])
+def test_bare_interpreter_runs_the_fmus_bitwise_as_slosh_run(fmus, site, tmp_path, solver, overrides):
+    from fmus.master import SOLVER_FMUS, cosimulate
+    from fmus.parameters import motion_values
+    from scene import load_scene
+
+    scene = load_scene("lr1", overrides)
+    cosimulate(scene, fmus, signals_csv=tmp_path / "signals.csv")
+    fmu_name, values = SOLVER_FMUS[solver]
+    job = {"motion": str(fmus["TankMotion"]), "solver": str(fmus[fmu_name]), "solver_name": solver,
+           "motion_parameters": motion_values(scene), "solver_parameters": values(scene, ""),
+           "t_end": scene.run.t_end, "dt": scene.run.comm_step}
+    (tmp_path / "job.json").write_text(json.dumps(job))
+    r = bare_python(site, "run", tmp_path / "job.json", tmp_path / "bare.csv")
+    assert r.returncode == 0, r.stderr[-2000:]
+    bare, ref = (tmp_path / "bare.csv").read_text(), (tmp_path / "signals.csv").read_text()
+    assert bare.count("\n") == ref.count("\n") > 10
+    assert bare == ref  # every value written as repr: identical text is identical bits
+
+
+@pytest.mark.integration
+def test_a_missing_package_is_named_with_its_install_command(fmus, tmp_path):
+    site = make_site(tmp_path / "site", ["numpy", "scipy"])  # no numba
+    r = bare_python(site, "simulate", fmus["ModalSloshing"], 0.1)
+    assert r.returncode != 0
+    log = [line for line in r.stdout.splitlines() if "ModalSloshing FMU needs" in line]
+    assert len(log) == 1, r.stdout
+    assert "numba" in log[0] and 'python -m pip install "numba' in log[0] and "requirements.txt" in log[0]
+    assert "No module named" not in r.stdout
+
+
+TAMPERED = """
+import sys
+from fmus.slave import Slave
+import motion.ramp as installed
+slave = Slave(sys.argv[1], "motion")
+slave.initialize(0.0, 2.0, {"sway_amplitude": 0.01, "sway_omega": 5.0, "ramp_duration": 10.0})
+slave.step(0.0, 1.0)
+bundled = [m for m in sys.modules if m.endswith(".motion.ramp") and m != "motion.ramp"]
+print(slave.get(["sway"])[0], installed.ramp(1.0, 0.0, 10.0)[0], sys.modules["motion.ramp"] is installed, bundled)
+"""
+
+
+@pytest.mark.integration
+def test_the_bundled_code_wins_over_the_installed_slosh(fmus, tmp_path):
+    """An FMU whose bundled ramp differs from the installed one (no ramp at
+    all) runs its own ramp in a process that has imported the installed one."""
+    tampered = tmp_path / "TankMotion.fmu"
+    with zipfile.ZipFile(fmus["TankMotion"]) as src, zipfile.ZipFile(tampered, "w") as dst:
+        for item in src.infolist():
+            data = src.read(item.filename)
+            if item.filename.endswith("/motion/ramp.py"):
+                data = data.replace(b"if duration <= 0.0:", b"if True:  # tampered")
+                assert b"tampered" in data
+            dst.writestr(item, data)
+    env = {"SLOSH_FMU_CODE_DIR": str(tmp_path / "code")}  # a fresh cache: the tampered copy is used
+    r = subprocess.run([sys.executable, "-c", TAMPERED, str(tampered)], capture_output=True, text=True,
+                       timeout=300, env={**__import__("os").environ, **env})
+    assert r.returncode == 0, r.stderr[-2000:]
+    sway, installed_ramp, same_module, bundled = r.stdout.split(maxsplit=3)
+    import math
+    assert float(sway) == pytest.approx(0.01 * math.sin(5.0 * 1.0), rel=1e-12)  # unramped: the FMU's code
+    assert 0.0 < float(installed_ramp) < 0.01  # the host's ramp still ramps (r(0.1) = 0.00856)
+    assert same_module == "True" and "_slosh_" in bundled
