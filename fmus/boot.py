@@ -3,6 +3,8 @@ each FMU as `<bundle>/_boot.py` and run by the bundle's `__init__` before
 any of its modules is imported. Standard library only: it must run in an
 interpreter that may lack everything else."""
 
+import atexit
+import gc
 import importlib.util
 import os
 import shutil
@@ -56,3 +58,18 @@ def settle(package_dir) -> str:
         if tmp is not None:
             shutil.rmtree(tmp, ignore_errors=True)
         return str(target) if target.is_dir() else str(src)  # another process may have won the race
+
+
+def quiet_exit_when_embedded() -> None:
+    """In an interpreter that pythonfmu started inside a C/C++ host (no
+    command line: sys.orig_argv is empty), keep the cyclic garbage collector
+    off the objects that exist at exit. pythonfmu finalizes Python when the
+    host unloads the FMU library, and with scipy loaded that finalization
+    crashed the host at exit in most runs (ecos 0.7.2: SIGSEGV in the
+    collector during Py_FinalizeEx, after the results were written; a
+    pythonfmu FMU that imports scipy crashed 5 of 5 runs, 0 of 6 with this;
+    slosh's archives 19 of 22 runs, 0 of 20 with this).
+    The memory goes back to the system with the process anyway. A Python
+    host (fmpy) keeps its own exit unchanged."""
+    if not sys.orig_argv:
+        atexit.register(gc.freeze)

@@ -31,11 +31,12 @@ INIT = '''"""slosh code carried by the {fmu} FMU (built by fmus.bundle; hash {di
 Checks the third-party packages, then loads the modules from a stable copy
 of this folder (fmus.boot.settle)."""
 
-from ._boot import check_requirements, settle
+from ._boot import check_requirements, quiet_exit_when_embedded, settle
 
 REQUIREMENTS = {requirements!r}  # import name -> pip requirement
 
 check_requirements(REQUIREMENTS, {fmu!r})
+quiet_exit_when_embedded()
 __path__[:] = [settle(__path__[0])]
 '''
 

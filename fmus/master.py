@@ -46,6 +46,14 @@ SOLVER_FMUS = {"modal": ("ModalSloshing", lambda scene, snapshot_dir: modal_valu
 CHECKPOINT = "checkpoint.npz"
 
 
+def instances(scene, snapshot_dir="") -> list:
+    """(instance name, FMU name, parameter values) of every FMU a scene runs:
+    the motion first, then its solvers in order."""
+    check_solvers_available(scene.run.solvers)
+    return [("motion", "TankMotion", motion_values(scene))] + [
+        (s, SOLVER_FMUS[s][0], SOLVER_FMUS[s][1](scene, snapshot_dir)) for s in scene.run.solvers]
+
+
 @dataclass
 class Flag:
     """A solver left its range (or refused a step) at `time` [s]; `action`:
@@ -159,10 +167,7 @@ def cosimulate(scene, fmu_paths: dict, signals_csv=None, t_end=None, progress=No
     if resume and ckpt is None:
         raise ResumeError("resuming needs the folder of the interrupted run (signals_csv)")
     k_start, blobs, flags = read_checkpoint(ckpt, scene) if resume else (0, None, [])
-    slaves = [("motion", Slave(fmu_paths["TankMotion"], "motion"), motion_values(scene))]
-    for s in scene.run.solvers:
-        fmu_name, values = SOLVER_FMUS[s]
-        slaves.append((s, Slave(fmu_paths[fmu_name], s), values(scene, snapshot_dir)))
+    slaves = [(name, Slave(fmu_paths[fmu], name), values) for name, fmu, values in instances(scene, snapshot_dir)]
     motion = slaves[0][1]
     columns = ["time"] + [f"{name}.{v}" for name, sl, _ in slaves for v in sl.outputs]
     result = RunResult(columns, flags=flags)

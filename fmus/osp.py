@@ -6,8 +6,8 @@ OSP host) runs the same co-simulation as `slosh run --coupling jacobi`."""
 from xml.dom import minidom
 from xml.etree import ElementTree as ET
 
-from fmus.master import SOLVER_FMUS, check_solvers_available
-from fmus.parameters import KINEMATICS, motion_values
+from fmus.master import instances
+from fmus.parameters import KINEMATICS, fmi_type
 
 NAMESPACE = "http://opensimulationplatform.com/MSMI/OSPSystemStructure"
 
@@ -15,28 +15,25 @@ NAMESPACE = "http://opensimulationplatform.com/MSMI/OSPSystemStructure"
 def _initial_values(parent, values: dict) -> None:
     iv = ET.SubElement(parent, "InitialValues")
     for name, value in values.items():
-        kind = "String" if isinstance(value, str) else "Integer" if isinstance(value, int) else "Real"
-        ET.SubElement(ET.SubElement(iv, "InitialValue", variable=name), kind,
+        ET.SubElement(ET.SubElement(iv, "InitialValue", variable=name), fmi_type(value),
                       value=value if isinstance(value, str) else repr(value))
 
 
 def system_structure(scene, fmu_dir: str = "fmus") -> str:
     """The OspSystemStructure.xml text of the scene; FMU sources are
     fmu_dir/<Name>.fmu, relative to the XML file."""
-    check_solvers_available(scene.run.solvers)
     step = repr(scene.run.comm_step)
     root = ET.Element("OspSystemStructure", xmlns=NAMESPACE, version="0.1")
     ET.SubElement(root, "StartTime").text = "0.0"
     ET.SubElement(root, "BaseStepSize").text = step
     ET.SubElement(root, "Algorithm").text = "fixedStep"
     sims = ET.SubElement(root, "Simulators")
-    instances = [("motion", "TankMotion", motion_values(scene))]
-    instances += [(s, SOLVER_FMUS[s][0], SOLVER_FMUS[s][1](scene, "")) for s in scene.run.solvers]
-    for name, fmu, values in instances:
+    units = instances(scene)
+    for name, fmu, values in units:
         sim = ET.SubElement(sims, "Simulator", name=name, source=f"{fmu_dir}/{fmu}.fmu", stepSize=step)
         _initial_values(sim, values)
     conns = ET.SubElement(root, "Connections")
-    for name, _, _ in instances[1:]:
+    for name, _, _ in units[1:]:
         for var in KINEMATICS:
             c = ET.SubElement(conns, "VariableConnection")
             ET.SubElement(c, "Variable", simulator="motion", name=var)

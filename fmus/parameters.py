@@ -76,6 +76,11 @@ def parameter_name(params, field: str) -> str:
     return field
 
 
+def fmi_type(value) -> str:
+    """The FMI type name of a parameter value (str, int or float)."""
+    return "String" if isinstance(value, str) else "Integer" if isinstance(value, int) else "Real"
+
+
 def motion_values(scene: Scene) -> dict:
     m = scene.motion
     out = {"roll_axis_x": m.axis[0], "roll_axis_y": m.axis[1], "ramp_start": m.ramp_start,

@@ -46,17 +46,18 @@ def plot_run(scene, result, out_dir) -> list:
         return y
 
     h = scene.fluid.depth
-    probes = [(f"eta/h, {label}", [(s, valid(s, p) / h) for s in solvers])
+    who = f"{scene.name} ({', '.join(solvers) or 'motion only'})"
+    probes = [(f"eta/h [-], {label}", [(s, valid(s, p) / h) for s in solvers])
               for p, label in PROBE_LABELS.items()]
     motion = [(f"{q} [{unit}]", [("", result.signal(f"motion.{q}"))])
               for q, unit in (("sway", "m"), ("heave", "m"), ("roll", "rad"))]
     loads = [(f"{q} [{unit}]", [(s, valid(s, q)) for s in solvers])
              for q, unit in (("force_x", "N"), ("force_y", "N"), ("moment", "N m"))]
     return [
-        _panels(t, probes, f"{scene.name}: free-surface elevation at the probes (h = {h:g} m)",
+        _panels(t, probes, f"{who}: free-surface elevation at the probes (h = {h:g} m)",
                 out_dir / "probes.png", marks),
-        _panels(t, motion, f"{scene.name}: tank motion", out_dir / "motion.png"),
-        _panels(t, loads, f"{scene.name}: liquid loads on the tank (tank axes)", out_dir / "loads.png", marks),
+        _panels(t, motion, f"{who}: tank motion", out_dir / "motion.png"),
+        _panels(t, loads, f"{who}: liquid loads on the tank (tank axes)", out_dir / "loads.png", marks),
     ]
 
 
@@ -105,8 +106,8 @@ def legend_rao(ax, kinds) -> None:
 def plot_rao(scene, rows, out_path, solver="modal") -> Path:
     fig, ax = plt.subplots(figsize=(10, 5))
     kinds = draw_rao(ax, rows, "eta_100_max", scene.fluid.depth, solver)
-    ax.set_xlabel("omega/omega_r")
-    ax.set_ylabel("max eta/h at x/L = 1 (last window)")
+    ax.set_xlabel("omega/omega_r [-]")
+    ax.set_ylabel("max eta/h [-] at x/L = 1 (last window)")
     ax.set_title(f"{scene.name}: response amplitude operator ({solver})")
     ax.grid(alpha=0.3)
     legend_rao(ax, kinds)

@@ -222,6 +222,48 @@ def cmd_osp(args):
         print(f"libcosim: {steps} steps in {time.perf_counter() - t0:.1f} s; wrote {out / 'libcosim_signals.csv'}")
 
 
+def cmd_ssp(args):
+    """An SSP 1.0 archive of a scene (its FMUs inside) for C++ hosts such as the ecos command line."""
+    import shlex
+    import tempfile
+
+    from fmus.build import build_fmus
+    from fmus.master import instances
+    from fmus.ssp import write_ssp
+
+    scene = _scene(args)
+    name = f"{scene.name}.ssp"
+    out = _out(args, (name,), outdir.default(scene.name, "-ssp"))
+    with tempfile.TemporaryDirectory(prefix="slosh_ssp_") as tmp:
+        fmus = build_fmus(tmp, [fmu for _, fmu, _ in instances(scene)])
+        path = write_ssp(scene, out / name, fmus)
+    print(f"wrote {path}; run it in ecos with:")
+    print(f"  slosh host-env ecos simulate --path {shlex.quote(str(path))} --parameterSet {shlex.quote(scene.name)} "
+          f"--stopTime {scene.run.t_end:g} --stepSize {scene.run.comm_step:g}")
+
+
+def cmd_host_env(args):
+    """Print the environment a C/C++ host needs to load the FMUs, or run a command under it."""
+    import os
+    import shlex
+    import subprocess
+
+    from fmus.host_env import HostEnvError, ecos_binary, host_environment
+
+    try:
+        env = host_environment()
+        command = list(args.command)
+        if command and command[0] == "ecos":
+            command[0] = str(ecos_binary())
+    except HostEnvError as exc:
+        raise UsageError(f"host-env: {exc}") from None
+    if not command:
+        for key, value in env.items():
+            print(f"export {key}={shlex.quote(value)}")
+        return 0
+    return subprocess.run(command, env={**os.environ, **env}).returncode
+
+
 def cmd_reproduce(args):
     """The paper's figures 3-13 and report.md (QUICK by default, FULL with --full)."""
     from slosh.reproduce import FULL, QUICK, reproduce
@@ -298,6 +340,16 @@ def build_parser():
     q.add_argument("--out", help="folder (default: out/<scene name>-osp)")
     q.add_argument("--run", action="store_true", help="also run it in libcosim (needs libcosimpy)")
     q.set_defaults(fn=cmd_osp)
+    q = sub.add_parser("ssp", help="an SSP 1.0 archive of a scene for C++ hosts (ecos)")
+    scene_args(q)
+    q.add_argument("--solvers", help="comma-separated, e.g. modal,sph")
+    q.add_argument("--t-end", type=float)
+    q.add_argument("--out", help="folder (default: out/<scene name>-ssp)")
+    q.set_defaults(fn=cmd_ssp)
+    q = sub.add_parser("host-env", help="environment for C/C++ hosts: print it, or run a command under it")
+    q.add_argument("command", nargs=argparse.REMAINDER,
+                   help="a command to run under it; 'ecos' is the ecos command line of ecospy")
+    q.set_defaults(fn=cmd_host_env)
     q = sub.add_parser("rao", help="frequency sweep (response amplitude operator)")
     scene_args(q)
     q.add_argument("--solver", default="modal", choices=("modal", "sph"))

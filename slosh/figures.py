@@ -28,8 +28,8 @@ def rao(path, title, curves, column, depth, caption) -> Path:
     kinds = set()
     for (label, rows), (marker, ls) in zip(curves, [("o", "-"), ("s", "--"), ("^", ":")] * 4):
         kinds |= draw_rao(ax, rows, column, depth, label, marker, ls)
-    ax.set_xlabel("omega/omega_r")
-    ax.set_ylabel(f"max eta/h ({column}, last window)")
+    ax.set_xlabel("omega/omega_r [-]")
+    ax.set_ylabel(f"max eta/h [-] ({column}, last window)")
     ax.set_title(title)
     ax.grid(alpha=0.3)
     legend_rao(ax, kinds)
@@ -60,7 +60,7 @@ def series(path, title, curves, depth, caption) -> Path:
     for label, t, eta in curves:
         ax.plot(t, eta / depth, lw=0.8, label=label)
     ax.set_xlabel("t [s]")
-    ax.set_ylabel("eta/h")
+    ax.set_ylabel("eta/h [-]")
     ax.set_title(title)
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
