@@ -1,5 +1,7 @@
-"""Helpers shared by the FMU classes: variable registration, validation
-through scene, and the translation of Python errors into FMI status.
+"""Helpers shared by the FMU models: variable registration, validation
+through scene, the translation of Python errors into FMI status, and
+`fmu_class`, which makes an FMU class of a model for FMI 2.0 or 3.0 (the
+model's API attribute: fmus.fmi2_api or fmus.fmi3_api).
 
 pythonfmu turns an exception escaping a callback into fmi2Fatal and drops the
 instance, so every callback that can fail goes through `guarded`: the error
@@ -20,11 +22,8 @@ import traceback
 
 import numpy as np
 
-from pythonfmu import Boolean, Fmi2Causality, Fmi2Variability, Integer, Real, String
-from pythonfmu.enums import Fmi2Status
-
 from fmus.archive import pack, unpack
-from fmus.parameters import KINEMATICS
+from fmus.parameters import KINEMATICS, PROBE_OUTPUTS, PROFILE_X
 from scene import G
 
 
@@ -55,9 +54,8 @@ def register_parameters(slave, specs):
     start = default_values()
     for name, _, typ, unit, desc in specs:
         setattr(slave, name, typ(start[name]))
-        cls = {str: String, int: Integer, float: Real}[typ]
-        slave.register_variable(cls(name, causality=Fmi2Causality.parameter,
-                                    variability=Fmi2Variability.fixed, description=desc))
+        kind = {str: "string", int: "integer", float: "real"}[typ]
+        slave.register_variable(slave.API.variable(kind, name, "parameter", "fixed", desc))
 
 
 def register_outputs(slave, names, descriptions=None, boolean=()):
@@ -65,10 +63,9 @@ def register_outputs(slave, names, descriptions=None, boolean=()):
         setattr(slave, name, True if name in boolean else 0.0)
         desc = (descriptions or {}).get(name)
         if name in boolean:
-            var = Boolean(name, causality=Fmi2Causality.output, variability=Fmi2Variability.discrete,
-                          description=desc)
+            var = slave.API.variable("boolean", name, "output", "discrete", desc)
         else:
-            var = Real(name, causality=Fmi2Causality.output, description=desc)
+            var = slave.API.variable("real", name, "output", description=desc)
         slave.register_variable(var)
 
 
@@ -76,7 +73,31 @@ def register_kinematics(slave, causality):
     """The nine kinematics of DESIGN section 2 as inputs or outputs (SI units)."""
     for name in KINEMATICS:
         setattr(slave, name, 0.0)
-        slave.register_variable(Real(name, causality=causality, description=f"tank {name.replace('_', ' ')}"))
+        slave.register_variable(slave.API.variable("real", name, causality,
+                                                   description=f"tank {name.replace('_', ' ')}"))
+
+
+def register_profile(slave) -> None:
+    """The free-surface profile eta(x) at x/L = PROFILE_X as one array output,
+    where the FMI version has arrays (3.0)."""
+    if slave.API.ARRAYS:
+        slave.eta_profile = np.zeros(len(PROFILE_X))
+        slave.register_variable(slave.API.variable(
+            "real", "eta_profile", "output", size=len(PROFILE_X),
+            description=f"free-surface elevation at x/L = 0, {PROFILE_X[1]:g}, ..., 1 [m above still level]"))
+
+
+def probe_points(slave) -> list:
+    """x/L of the elevations a solver computes: the probes, then the profile (if any)."""
+    return list(PROBE_OUTPUTS.values()) + (list(PROFILE_X) if slave.API.ARRAYS else [])
+
+
+def publish_elevations(slave, values) -> None:
+    """Elevations at probe_points(slave) [m] to the probe outputs and the profile."""
+    for name, value in zip(PROBE_OUTPUTS, values):
+        setattr(slave, name, float(value))
+    if slave.API.ARRAYS:
+        slave.eta_profile = np.asarray(values[len(PROBE_OUTPUTS):], dtype=float)
 
 
 def parameter_values(slave, specs) -> dict:
@@ -85,7 +106,7 @@ def parameter_values(slave, specs) -> dict:
 
 def log_error(slave, message):
     """At fmi2Error in the FMU log, and on stderr (see the module's docstring)."""
-    slave.log(message, Fmi2Status.error)
+    slave.log(message, slave.API.Status.error)
     if os.environ.get("SLOSH_FMU_ECHO", "1") != "0":
         print(f"{type(slave).__name__} '{slave.instance_name}': error: {message.splitlines()[0]}",
               file=sys.stderr, flush=True)
@@ -130,20 +151,27 @@ def inputs_usable(slave, t) -> bool:
 
 
 # --- FMU state (fmi2GetFMUstate / fmi2SetFMUstate / serialization) -------------
-# pythonfmu keeps the Python object returned by _get_fmu_state as the FMU state
-# and serializes it with the class's static _fmu_state_to_bytes (fmus.archive). with_fmu_state
-# binds the functions below to an FMU class; STATE_ATTRS names the private
-# attributes that evolve during a run; the solver (if any) has state()/restore().
+# pythonfmu (and pythonfmu3) keep the Python object returned by _get_fmu_state as
+# the FMU state and serialize it with the class's static _fmu_state_to_bytes
+# (fmus.archive). fmu_class binds the functions below to an FMU class; the
+# solver (if any) has state()/restore().
 
-def with_fmu_state(cls, state_attrs, parameter_specs):
-    """Give an FMU class the FMU-state callbacks of this module."""
-    cls.STATE_ATTRS = tuple(state_attrs)
-    cls.PARAMETER_NAMES = tuple(spec[0] for spec in parameter_specs)
-    cls._get_fmu_state = get_fmu_state
-    cls._set_fmu_state = set_fmu_state
-    cls._fmu_state_to_bytes = staticmethod(pack)
-    cls._fmu_state_from_bytes = staticmethod(unpack)
-    return cls
+def fmu_class(model, api):
+    """Class decorator of an FMU script: the FMU class `class Name(Fmi2Slave)`
+    (or Fmi3Slave), pythonfmu's line that names it, becomes `model` on that
+    base, with api (fmus.fmi2_api, fmus.fmi3_api) and the FMU-state callbacks
+    below. The model declares STATE_ATTRS (private attributes that evolve
+    during a run) and PARAMETERS (its parameter specs, fmus.parameters)."""
+    def wrap(base):
+        cls = type(base.__name__, (model, base), {"API": api, "__module__": base.__module__,
+                                                  "__qualname__": base.__qualname__, "__doc__": model.__doc__})
+        cls.PARAMETER_NAMES = tuple(spec[0] for spec in model.PARAMETERS)
+        cls._get_fmu_state = get_fmu_state
+        cls._set_fmu_state = set_fmu_state
+        cls._fmu_state_to_bytes = staticmethod(pack)
+        cls._fmu_state_from_bytes = staticmethod(unpack)
+        return cls
+    return wrap
 
 
 def get_fmu_state(slave) -> dict:

@@ -14,26 +14,21 @@ from xml.dom import minidom
 from xml.etree import ElementTree as ET
 
 from fmus.bundle import prepare
+from scene.model import FMI_VERSIONS
 
 HERE = Path(__file__).parent
-SCRIPTS = {
-    "TankMotion": "tank_motion_fmu.py",
-    "ModalSloshing": "modal_sloshing_fmu.py",
-    "SPHSloshing": "sph_sloshing_fmu.py",
+MODELS = {  # FMU name -> (module of fmus/, model class)
+    "TankMotion": ("tank_motion", "TankMotionModel"),
+    "ModalSloshing": ("modal_sloshing", "ModalSloshingModel"),
+    "SPHSloshing": ("sph_sloshing", "SPHSloshingModel"),
 }
 
-
-# FMI 2.0 unit definitions: exponents of the SI base units (and rad)
-BASE_UNITS = {"m": {"m": 1}, "s": {"s": 1}, "rad": {"rad": 1}, "m/s": {"m": 1, "s": -1},
-              "m/s2": {"m": 1, "s": -2}, "rad/s": {"rad": 1, "s": -1}, "rad/s2": {"rad": 1, "s": -2},
-              "N": {"kg": 1, "m": 1, "s": -2}, "N.m": {"kg": 1, "m": 2, "s": -2}, "J": {"kg": 1, "m": 2, "s": -2},
-              "kg/m3": {"kg": 1, "m": -3}, "m2/s": {"m": 2, "s": -1}}
 
 
 def _add_units_and_experiment(root) -> None:
     """Units on every Real variable that has one (fmus.parameters.unit_of), their
     UnitDefinitions, and the default scene's DefaultExperiment."""
-    from fmus.parameters import default_experiment, unit_of
+    from fmus.parameters import BASE_UNITS, default_experiment, unit_of
 
     used = set()
     for v in root.find("ModelVariables").findall("ScalarVariable"):
@@ -84,25 +79,33 @@ def _rewrite_description(fmu: Path) -> None:
     tmp.replace(fmu)
 
 
-def build_fmus(out_dir, names=tuple(SCRIPTS)) -> dict:
-    """Build the named FMUs into out_dir, each carrying its own code
-    (fmus.bundle); return {name: path}."""
-    from pythonfmu.builder import FmuBuilder
+def build_fmus(out_dir, names=tuple(MODELS), fmi: int = 2) -> dict:
+    """Build the named FMUs into out_dir for FMI 2.0 (pythonfmu) or 3.0
+    (pythonfmu3), each carrying its own code (fmus.bundle); return {name: path}."""
+    if fmi not in FMI_VERSIONS:
+        raise ValueError(f"fmi: = {fmi!r} is not one of {list(FMI_VERSIONS)}")
+    if fmi == 2:
+        from pythonfmu.builder import FmuBuilder
+    else:
+        from pythonfmu3.builder import FmuBuilder
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = {}
     for name in names:
-        if name not in SCRIPTS:
-            raise ValueError(f"unknown FMU {name!r}; available: {', '.join(SCRIPTS)}")
+        if name not in MODELS:
+            raise ValueError(f"unknown FMU {name!r}; available: {', '.join(MODELS)}")
         with tempfile.TemporaryDirectory(prefix="slosh_fmu_") as tmp:
-            entry, project_files, package = prepare(HERE / SCRIPTS[name], name, tmp)
+            entry, project_files, package = prepare(*MODELS[name], name, tmp, fmi)
+            options = ({"canGetAndSetFMUstate": True, "canSerializeFMUstate": True} if fmi == 2 else
+                       {"canGetAndSetFMUState": True, "canSerializeFMUState": True,
+                        "canHandleVariableCommunicationStepSize": True})
             try:
-                fmu = Path(FmuBuilder.build_FMU(entry, dest=out, project_files=project_files,
-                                                canGetAndSetFMUstate=True, canSerializeFMUstate=True))
+                fmu = Path(FmuBuilder.build_FMU(entry, dest=out, project_files=project_files, **options))
             finally:  # the builder imported the FMU class here: forget it, a host loads its own copy
                 _forget(tmp, (entry.stem, package))
-        _rewrite_description(fmu)
+        if fmi == 2:
+            _rewrite_description(fmu)
         paths[name] = fmu
     return paths
 

@@ -2,8 +2,11 @@
 in any interpreter that has its third-party packages (numpy, numba, scipy),
 without slosh installed.
 
-For one FMU script (fmus/*_fmu.py) `prepare` collects the project modules it
-imports, transitively (imports inside functions included), with the data
+For one FMU model (fmus/tank_motion.py, modal_sloshing.py, sph_sloshing.py)
+and FMI version (fmus/fmi2_api.py or fmi3_api.py) `prepare` writes the FMU
+script that pythonfmu (pythonfmu3) builds, a class line and
+fmus.adapter.fmu_class; it collects the project modules the model and the
+API import, transitively (imports inside functions included), with the data
 files of their packages, and writes them as one private package
 `_slosh_<hash>` (the hash of that code), every project import rewritten to
 go through it (`from motion.ramp import ramp` -> `from _slosh_<hash>.motion.ramp
@@ -24,7 +27,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 PROJECT = ("motion", "modal_core", "sph_core", "scene", "fmus")  # packages an FMU may carry
 HOST_ONLY = ("slosh",)  # the CLI: never inside an FMU
-PROVIDED = ("pythonfmu",)  # pythonfmu puts its own package into every FMU
+PROVIDED = ("pythonfmu", "pythonfmu3")  # each builder puts its own package into the FMU
 BOOT = Path(__file__).with_name("boot.py")
 
 INIT = '''"""slosh code carried by the {fmu} FMU (built by fmus.bundle; hash {digest}).
@@ -38,6 +41,33 @@ REQUIREMENTS = {requirements!r}  # import name -> pip requirement
 check_requirements(REQUIREMENTS, {fmu!r})
 quiet_exit_when_embedded()
 __path__[:] = [settle(__path__[0])]
+'''
+
+ENTRY = '''"""The {fmu} FMU, FMI {fmi}.0 ({builder}): {model} of fmus/{module}.py as
+an FMU class (fmus.adapter.fmu_class). Written by fmus.bundle; the code is
+in {package}/."""
+
+import {package}  # the bundled code: checks the packages it needs (fmus.boot)
+from {builder} import Fmi{fmi}Slave
+from {package}.fmus import fmi{fmi}_api
+from {package}.fmus.adapter import fmu_class
+from {package}.fmus.{module} import {model}
+
+
+@fmu_class({model}, fmi{fmi}_api)
+class {fmu}(Fmi{fmi}Slave):
+    pass
+{extra}'''
+BUILDERS = {2: "pythonfmu", 3: "pythonfmu3"}
+# pythonfmu 0.7 runs the FMU script again in its module's namespace at every
+# instantiation and then releases a reference to that namespace that it does
+# not own (PySlaveInstance.cpp, findClass: Py_DECREF of PyModule_GetDict's
+# borrowed result). A script that defines no function loses its namespace at
+# the first instantiation (the next one fails: "module has no attribute");
+# this line, run at each of those executions, takes the reference back.
+KEEP_NAMESPACE = '''
+_NAMESPACE_REFS = globals().setdefault("_NAMESPACE_REFS", [])
+_NAMESPACE_REFS.append(globals())  # see fmus.bundle.KEEP_NAMESPACE
 '''
 
 
@@ -71,9 +101,10 @@ def _module_file(module: str):
     return None
 
 
-def closure(script: Path):
-    """(project files the script imports, transitively; third-party top-level names)."""
-    files, third_party, todo = set(), set(), [Path(script)]
+def closure(*roots: Path):
+    """(the root files and the project files they import, transitively;
+    third-party top-level names)."""
+    files, third_party, todo = {Path(r) for r in roots}, set(), [Path(r) for r in roots]
     while todo:
         path = todo.pop()
         for node, top, module in _imports(path):
@@ -128,20 +159,22 @@ def _data_files(package_dir: Path):
             yield path
 
 
-def prepare(script, fmu: str, out_dir) -> tuple:
-    """Write the bundle of one FMU script into out_dir: the entry script
-    (`<stem>_<hash>.py`, the FMU class with its imports rewritten), the
-    package `_slosh_<hash>/` and requirements.txt. Returns (entry script,
-    [package folder, requirements.txt] for pythonfmu's builder, package name)."""
-    script, out = Path(script), Path(out_dir)
-    files, third_party = closure(script)
+def prepare(module: str, model: str, fmu: str, out_dir, fmi: int = 2) -> tuple:
+    """Write the bundle of one FMU into out_dir: the FMU script
+    (`<module>_fmi<fmi>_<hash>.py`: `class <fmu>(Fmi<fmi>Slave)` made of
+    fmus/<module>.py's <model>), the package `_slosh_<hash>/` and
+    requirements.txt. Returns (FMU script, [package folder, requirements.txt]
+    for the builder, package name)."""
+    out = Path(out_dir)
+    roots = [ROOT / "fmus" / f"{module}.py", ROOT / "fmus" / f"fmi{fmi}_api.py"]
+    files, third_party = closure(*roots)
     reqs = requirements(third_party)
     packages = sorted({f.relative_to(ROOT).parts[0] for f in files})
     data = [d for p in packages for d in _data_files(ROOT / p)]
     digest = hashlib.sha256()
-    for path in sorted(files | set(data) | {script, BOOT, Path(__file__)}):
+    for path in sorted(files | set(data) | {BOOT, Path(__file__)}):
         digest.update(str(path.relative_to(ROOT)).encode() + b"\0" + path.read_bytes() + b"\0")
-    digest.update(repr(reqs).encode())
+    digest.update(repr((reqs, module, model, fmu, fmi)).encode())
     package = f"_slosh_{digest.hexdigest()[:12]}"
     pkg = out / package
     for path in sorted(files):
@@ -156,10 +189,7 @@ def prepare(script, fmu: str, out_dir) -> tuple:
     (pkg / "__init__.py").write_text(INIT.format(fmu=fmu, digest=package, requirements=reqs))
     req_file = out / "requirements.txt"
     req_file.write_text("".join(f"{r}\n" for r in reqs.values()))
-    entry = out / f"{script.stem}_{package.removeprefix('_slosh_')}.py"
-    text = _rewrite(script.read_text(), script, package)
-    first = min(n.lineno for n in ast.parse(text).body if isinstance(n, (ast.Import, ast.ImportFrom)))
-    lines = text.splitlines(keepends=True)
-    lines.insert(first - 1, f"import {package}  # the bundled code: checks the packages it needs (fmus.boot)\n")
-    entry.write_text("".join(lines))
+    entry = out / f"{module}_fmi{fmi}_{package.removeprefix('_slosh_')}.py"
+    entry.write_text(ENTRY.format(fmu=fmu, fmi=fmi, builder=BUILDERS[fmi], model=model, module=module,
+                                  package=package, extra=KEEP_NAMESPACE if fmi == 2 else ""))
     return entry, [pkg, req_file], package

@@ -38,7 +38,7 @@ import numpy as np
 from fmus.archive import flatten, pack, unpack, write_atomic
 from fmus.parameters import KINEMATICS, modal_values, motion_values, sph_values
 from fmus.progress import Progress
-from fmus.slave import FmuStepRefused, Slave
+from fmus.slave import FmuStepRefused, open_slave
 
 # solver -> (FMU, parameter values from the scene and the snapshot folder)
 SOLVER_FMUS = {"modal": ("ModalSloshing", lambda scene, snapshot_dir: modal_values(scene)),
@@ -167,7 +167,7 @@ def cosimulate(scene, fmu_paths: dict, signals_csv=None, t_end=None, progress=No
     if resume and ckpt is None:
         raise ResumeError("resuming needs the folder of the interrupted run (signals_csv)")
     k_start, blobs, flags = read_checkpoint(ckpt, scene) if resume else (0, None, [])
-    slaves = [(name, Slave(fmu_paths[fmu], name), values) for name, fmu, values in instances(scene, snapshot_dir)]
+    slaves = [(name, open_slave(fmu_paths[fmu], name), values) for name, fmu, values in instances(scene, snapshot_dir)]
     motion = slaves[0][1]
     columns = ["time"] + [f"{name}.{v}" for name, sl, _ in slaves for v in sl.outputs]
     result = RunResult(columns, flags=flags)

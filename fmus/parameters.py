@@ -60,7 +60,8 @@ SPH_PARAMETERS = TANK_PARAMETERS + (
 DEFAULT_SCENE = "lr1"  # the FMUs' start values and default experiment: `slosh run lr1`
 
 # units of the inputs and outputs (FMI UnitDefinitions; "" : dimensionless)
-UNITS = {"sway": "m", "sway_vel": "m/s", "sway_acc": "m/s2", "heave": "m", "heave_vel": "m/s",
+PROFILE_X = tuple(k / 100 for k in range(101))  # x/L of the free-surface profile output (FMI 3.0)
+UNITS = {"eta_profile": "m", "sway": "m", "sway_vel": "m/s", "sway_acc": "m/s2", "heave": "m", "heave_vel": "m/s",
          "heave_acc": "m/s2", "roll": "rad", "roll_rate": "rad/s", "roll_acc": "rad/s2",
          "eta_095": "m", "eta_099": "m", "eta_100": "m", "force_x": "N", "force_y": "N", "moment": "N.m",
          "time_step": "s", "time_step_min": "s", "rho_min": "kg/m3", "rho_max": "kg/m3", "kinetic_energy": "J"}
@@ -145,6 +146,13 @@ def default_experiment():
 
     run = load_scene(DEFAULT_SCENE).run
     return 0.0, run.t_end, run.comm_step
+
+
+# FMI unit definitions: exponents of the SI base units (and rad)
+BASE_UNITS = {"m": {"m": 1}, "s": {"s": 1}, "rad": {"rad": 1}, "m/s": {"m": 1, "s": -1},
+              "m/s2": {"m": 1, "s": -2}, "rad/s": {"rad": 1, "s": -1}, "rad/s2": {"rad": 1, "s": -2},
+              "N": {"kg": 1, "m": 1, "s": -2}, "N.m": {"kg": 1, "m": 2, "s": -2}, "J": {"kg": 1, "m": 2, "s": -2},
+              "kg/m3": {"kg": 1, "m": -3}, "m2/s": {"m": 2, "s": -1}}
 
 
 def unit_of(name: str) -> str:

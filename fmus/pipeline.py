@@ -13,7 +13,8 @@ def run_scene(scene, out_dir, t_end=None, resume=False, should_stop=None) -> dic
     check_solvers_available(scene.run.solvers)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    fmus = build_fmus(out / "fmus", ["TankMotion"] + [SOLVER_FMUS[s][0] for s in scene.run.solvers])
+    fmus = build_fmus(out / "fmus", ["TankMotion"] + [SOLVER_FMUS[s][0] for s in scene.run.solvers],
+                      fmi=scene.run.fmi)
     snapshots = out / "snapshots" if scene.sph.snapshot_interval > 0 else ""
     if snapshots and not resume:
         for old in Path(snapshots).glob("sph_*.vtk"):  # a fresh run does not mix with a previous one's

@@ -1,5 +1,5 @@
-"""A thin wrapper over fmpy's FMU2Slave: variables by name, FMU log messages
-collected, and every FMI status checked in one place."""
+"""A thin wrapper over fmpy's FMU2Slave and FMU3Slave: variables by name,
+FMU log messages collected, and every FMI status checked in one place."""
 
 import os
 from ctypes import byref
@@ -9,6 +9,7 @@ from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import (FMU2Slave, calloc, fmi2CallbackAllocateMemoryTYPE,
                        fmi2CallbackFreeMemoryTYPE, fmi2CallbackFunctions, fmi2CallbackLoggerTYPE,
                        free)
+from fmpy.fmi3 import FMU3Slave
 
 _LABELS = ["OK", "WARNING", "DISCARD", "ERROR", "FATAL", "PENDING"]
 os.environ["SLOSH_FMU_ECHO"] = "0"  # this host collects the FMUs' log (fmus.adapter echoes errors otherwise)
@@ -39,20 +40,34 @@ class FmuStepRefused(RuntimeError):
 
 
 class Slave:
-    """One FMU instance. `messages` keeps what the FMU logged, newest last."""
+    """One FMU instance (FMI 2.0; FMI 3.0 in Slave3; open_slave picks). `messages`
+    keeps what the FMU logged, newest last. An array output is read as one
+    output per element, `name[i]`."""
 
-    def __init__(self, fmu_path, instance_name: str):
+    SETTERS = {"Real": "setReal", "Integer": "setInteger", "Boolean": "setBoolean", "String": "setString"}
+    GETTERS = {"Real": "getReal", "Integer": "getInteger", "Boolean": "getBoolean"}
+    STATE = {"get": "getFMUstate", "set": "setFMUstate", "free": "freeFMUstate",
+             "serialize": "serializeFMUstate", "deserialize": "deSerializeFMUstate"}
+
+    def __init__(self, fmu_path, instance_name: str, description=None):
         self.name = instance_name
-        self.description = read_model_description(str(fmu_path))
+        self.description = description or read_model_description(str(fmu_path))
         self.unzip_dir = extract(str(fmu_path))
         self.variables = {v.name: v for v in self.description.modelVariables}
-        self.outputs = [v.name for v in self.description.modelVariables if v.causality == "output"]
+        self.sizes = {v.name: int(v.dimensions[0].start) for v in self.description.modelVariables
+                      if getattr(v, "dimensions", None)}
+        self.outputs = [f"{v.name}[{i}]" if v.name in self.sizes else v.name
+                        for v in self.description.modelVariables if v.causality == "output"
+                        for i in range(self.sizes.get(v.name, 1))]
         self.messages = []
-        _INSTANCES[instance_name] = self
-        self.fmu = FMU2Slave(guid=self.description.guid, unzipDirectory=self.unzip_dir,
-                             modelIdentifier=self.description.coSimulation.modelIdentifier,
-                             instanceName=instance_name)
-        self.fmu.instantiate(callbacks=_CALLBACKS, loggingOn=True)
+        self.fmu = self._instantiate()
+
+    def _instantiate(self):
+        _INSTANCES[self.name] = self
+        fmu = FMU2Slave(guid=self.description.guid, unzipDirectory=self.unzip_dir,
+                        modelIdentifier=self.description.coSimulation.modelIdentifier, instanceName=self.name)
+        fmu.instantiate(callbacks=_CALLBACKS, loggingOn=True)
+        return fmu
 
     def last_message(self) -> str:
         return self.messages[-1][1] if self.messages else "(the FMU logged nothing)"
@@ -77,20 +92,25 @@ class Slave:
             by_type.setdefault(v.type, ([], []))
             by_type[v.type][0].append(v.valueReference)
             by_type[v.type][1].append(value)
-        setters = {"Real": self.fmu.setReal, "Integer": self.fmu.setInteger,
-                   "Boolean": self.fmu.setBoolean, "String": self.fmu.setString}
         for typ, (vrs, vals) in by_type.items():
             if typ == "String":
                 vals = [str(x) for x in vals]
-            self._call(f"set {typ}", setters[typ], vrs, vals)
+            self._call(f"set {typ}", getattr(self.fmu, self.SETTERS[typ]), vrs, vals)
 
     def get(self, names) -> list:
-        out = []
+        """Values (floats) of scalar variables and array elements `name[i]`; an
+        array is read once per call."""
+        arrays, out = {}, []
         for name in names:
-            v = self.variables[name]
-            getter = {"Real": self.fmu.getReal, "Integer": self.fmu.getInteger,
-                      "Boolean": self.fmu.getBoolean}[v.type]
-            out.append(float(self._call(f"get {name}", getter, [v.valueReference])[0]))
+            base, _, index = name.partition("[")
+            v = self.variables[base]
+            getter = getattr(self.fmu, self.GETTERS[v.type])
+            if index:
+                if base not in arrays:
+                    arrays[base] = self._call(f"get {base}", getter, [v.valueReference], self.sizes[base])
+                out.append(float(arrays[base][int(index[:-1])]))
+            else:
+                out.append(float(self._call(f"get {name}", getter, [v.valueReference])[0]))
         return out
 
     def initialize(self, start_time: float, stop_time: float, parameters: dict) -> None:
@@ -104,29 +124,29 @@ class Slave:
 
     # FMU state: in memory (opaque handle) and serialized (bytes)
     def get_state(self):
-        return self._call("getFMUstate", self.fmu.getFMUstate)
+        return self._call("getFMUstate", getattr(self.fmu, self.STATE["get"]))
 
     def set_state(self, state) -> None:
         """fmi2SetFMUstate; pythonfmu cannot return an error from it, so a
         failure is read from the error the FMU logs."""
         seen = len(self.messages)
-        self._call("setFMUstate", self.fmu.setFMUstate, state)
+        self._call("setFMUstate", getattr(self.fmu, self.STATE["set"]), state)
         errors = [m for level, m in self.messages[seen:] if level == "ERROR"]
         if errors:
             raise FmuStepRefused(f"{self.name}: setFMUstate failed; FMU says: {errors[-1]}")
 
     def free_state(self, state) -> None:
-        self._call("freeFMUstate", self.fmu.freeFMUstate, state)
+        self._call("freeFMUstate", getattr(self.fmu, self.STATE["free"]), state)
 
     def save_state(self) -> bytes:
         state = self.get_state()
         try:
-            return self._call("serializeFMUstate", self.fmu.serializeFMUstate, state)
+            return self._call("serializeFMUstate", getattr(self.fmu, self.STATE["serialize"]), state)
         finally:
             self.free_state(state)
 
     def load_state(self, data: bytes) -> None:
-        state = self._call("deSerializeFMUstate", self.fmu.deSerializeFMUstate, data)
+        state = self._call("deserializeFMUstate", getattr(self.fmu, self.STATE["deserialize"]), data)
         try:
             self.set_state(state)
         finally:
@@ -140,3 +160,34 @@ class Slave:
         self.fmu.freeInstance()
         if _INSTANCES.get(self.name) is self:
             del _INSTANCES[self.name]
+
+
+class Slave3(Slave):
+    """One FMI 3.0 co-simulation instance (fmpy's FMU3Slave), as Slave."""
+
+    SETTERS = {"Float64": "setFloat64", "Int32": "setInt32", "Boolean": "setBoolean", "String": "setString"}
+    GETTERS = {"Float64": "getFloat64", "Int32": "getInt32", "Boolean": "getBoolean"}
+    STATE = {"get": "getFMUState", "set": "setFMUState", "free": "freeFMUState",
+             "serialize": "serializeFMUState", "deserialize": "deserializeFMUState"}
+
+    def _instantiate(self):
+        def log(env, status, category, message):
+            self.messages.append((_LABELS[status] if 0 <= status < 6 else str(status),
+                                  message.decode("utf-8", "replace")))
+
+        fmu = FMU3Slave(guid=self.description.guid, unzipDirectory=self.unzip_dir,
+                        modelIdentifier=self.description.coSimulation.modelIdentifier, instanceName=self.name)
+        fmu.instantiate(loggingOn=True, logMessage=log)
+        return fmu
+
+    def initialize(self, start_time: float, stop_time: float, parameters: dict) -> None:
+        self.set(parameters)
+        self._call("enterInitializationMode", self.fmu.enterInitializationMode, None, start_time, stop_time)
+        self._call("exitInitializationMode", self.fmu.exitInitializationMode)
+
+
+def open_slave(fmu_path, instance_name: str) -> Slave:
+    """A Slave of the FMU's FMI version (2.0 or 3.0)."""
+    description = read_model_description(str(fmu_path))
+    cls = Slave3 if description.fmiVersion.startswith("3") else Slave
+    return cls(fmu_path, instance_name, description)

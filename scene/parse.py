@@ -136,6 +136,7 @@ def scene_from_dict(raw: dict, base_dir=".") -> Scene:
     on_invalid = rs.text("on_invalid", "stop")
     if on_invalid not in ON_INVALID:
         raise SceneError("run.on_invalid", f"must be one of {list(ON_INVALID)}, got {on_invalid!r}")
+    fmi = rs.integer("fmi", 2, lo=2, hi=3)
     rs.finish()
 
     modal = modal_from_dict(top.sub("modal") or Section({}, "modal"))
@@ -151,7 +152,7 @@ def scene_from_dict(raw: dict, base_dir=".") -> Scene:
     out.finish()
     top.finish()
 
-    run = RunSpec(t_end, comm, tuple(solvers), coupling, checkpoint_interval, on_invalid)
+    run = RunSpec(t_end, comm, tuple(solvers), coupling, checkpoint_interval, on_invalid, fmi)
     scene = Scene(name, tank, fluid, motion, run, modal, sph, tuple(float(p) for p in probes), plots, str(base_dir))
     if motion.table is not None:
         tab = scene.motion_config().table

@@ -48,6 +48,8 @@ def _scene(args):
         overrides.append("run.solvers=" + json.dumps(names))
     if getattr(args, "coupling", None):
         overrides.append("run.coupling=" + json.dumps(args.coupling))
+    if getattr(args, "fmi", None):
+        overrides.append(f"run.fmi={args.fmi}")
     t_end = getattr(args, "t_end", None)
     if t_end is not None:
         comm = load_scene(args.scene, overrides).run.comm_step
@@ -89,10 +91,10 @@ def cmd_show(args):
 
 
 def cmd_build(args):
-    from fmus.build import SCRIPTS, build_fmus
+    from fmus.build import MODELS, build_fmus
 
-    out = _out(args, [f"{n}.fmu" for n in SCRIPTS], Path("fmus_out"))
-    for name, path in build_fmus(out).items():
+    out = _out(args, [f"{n}.fmu" for n in MODELS], Path("fmus_out"))
+    for name, path in build_fmus(out, fmi=args.fmi or 2).items():
         print(f"{name}: {path}")
 
 
@@ -300,7 +302,7 @@ DEMO_OVERRIDES = ["run.t_end=20.0", "sph.resolution=8"]
 def cmd_demo(args):
     """lr1 near resonance through all three FMUs: modal and SPH compared at the probes."""
     args.scene, args.set, args.solvers, args.t_end = "lr1", DEMO_OVERRIDES, "modal,sph", None
-    args.resume, args.force, args.coupling = False, False, None
+    args.resume, args.force, args.coupling, args.fmi = False, False, None, None
     args.out = args.out or "out/demo"
     code = cmd_run(args)
     print(f"demo plots are in {Path(args.out).resolve()}")
@@ -321,6 +323,7 @@ def build_parser():
     q.set_defaults(fn=cmd_show)
     q = sub.add_parser("build-fmus", help="write the FMUs")
     q.add_argument("--out", help="folder (default: fmus_out)")
+    q.add_argument("--fmi", type=int, choices=(2, 3), help="FMI version: 2 (default, pythonfmu) or 3 (pythonfmu3)")
     q.set_defaults(fn=cmd_build)
     q = sub.add_parser("run", help="co-simulate a scene through the FMUs")
     scene_args(q)
@@ -330,6 +333,8 @@ def build_parser():
     q.add_argument("--force", action="store_true", help="start over in a folder that holds an interrupted run")
     q.add_argument("--coupling", choices=("gauss-seidel", "jacobi"),
                    help="order of the motion -> solver exchange (default: the scene's run.coupling)")
+    q.add_argument("--fmi", type=int, choices=(2, 3),
+                   help="FMI version of the FMUs: 2 or 3, with the free-surface profile (default: run.fmi)")
     q.add_argument("--resume", action="store_true",
                    help="continue an interrupted run from the checkpoint in --out")
     q.set_defaults(fn=cmd_run)

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import pytest
 
+from fmus.build import MODELS
 from fmus.bundle import ROOT, BundleError, closure, prepare
 
 sys.path.insert(0, str(ROOT / "benchmarks"))
@@ -22,21 +23,24 @@ from bare_env import bare_python, make_site  # noqa: E402
 REQUIREMENTS = ["numpy", "numba", "scipy"]
 
 
-def _bundled(tmp_path, script):
-    entry, (pkg, req), package = prepare(ROOT / "fmus" / script, script, tmp_path / script)
+def _bundled(tmp_path, fmu, fmi=2):
+    entry, (pkg, req), package = prepare(*MODELS[fmu], fmu, tmp_path / f"{fmu}{fmi}", fmi)
     modules = {str(p.relative_to(pkg)) for p in pkg.rglob("*.py")}
     return entry, pkg, req.read_text().split(), package, modules
 
 
 def test_each_fmu_carries_what_it_imports_and_no_more(tmp_path):
-    _, _, req, _, motion = _bundled(tmp_path, "tank_motion_fmu.py")
-    _, _, _, _, modal = _bundled(tmp_path, "modal_sloshing_fmu.py")
-    _, pkg, _, _, sph = _bundled(tmp_path, "sph_sloshing_fmu.py")
+    _, _, req, _, motion = _bundled(tmp_path, "TankMotion")
+    _, _, _, _, modal = _bundled(tmp_path, "ModalSloshing")
+    _, pkg, _, _, sph = _bundled(tmp_path, "SPHSloshing")
+    _, _, req3, _, sph3 = _bundled(tmp_path, "SPHSloshing", fmi=3)
     assert "motion/ramp.py" in motion and "scene/parse.py" in motion
     assert not any(m.startswith(("modal_core/", "sph_core/", "slosh/")) for m in motion)
     assert "modal_core/solver.py" in modal and not any(m.startswith("sph_core/") for m in modal)
     assert "sph_core/solver.py" in sph and not any(m.startswith("modal_core/") for m in sph)
     assert "scene/solvers.py" not in motion | modal | sph  # the CLI's bridge to the solver configs
+    assert "fmus/fmi2_api.py" in sph and "fmus/fmi3_api.py" not in sph  # one FMI version each
+    assert "fmus/fmi3_api.py" in sph3 and "fmus/fmi2_api.py" not in sph3 and req3 == req
     assert (pkg / "scene" / "builtin" / "lr1.toml").is_file()  # default parameters come from lr1
     # the ranges are those slosh declares (pyproject.toml dependencies)
     assert sorted(r.split("<")[0].split(">")[0] for r in req) == sorted(REQUIREMENTS)
@@ -44,7 +48,7 @@ def test_each_fmu_carries_what_it_imports_and_no_more(tmp_path):
 
 
 def test_every_project_import_is_rewritten(tmp_path):
-    entry, pkg, _, package, _ = _bundled(tmp_path, "sph_sloshing_fmu.py")
+    entry, pkg, _, package, _ = _bundled(tmp_path, "SPHSloshing")
     for path in [entry, *pkg.rglob("*.py")]:
         for node in ast.walk(ast.parse(path.read_text())):
             if isinstance(node, ast.ImportFrom) and node.level == 0:
@@ -133,3 +137,22 @@ def test_the_bundled_code_wins_over_the_installed_slosh(fmus, tmp_path):
     assert float(sway) == pytest.approx(0.01 * math.sin(5.0 * 1.0), rel=1e-12)  # unramped: the FMU's code
     assert 0.0 < float(installed_ramp) < 0.01  # the host's ramp still ramps (r(0.1) = 0.00856)
     assert same_module == "True" and "_slosh_" in bundled
+
+
+MANY = """
+import sys
+from fmus.slave import Slave
+for i in range(12):
+    Slave(sys.argv[1], f"motion{i}").close()
+print("12 instances")
+"""
+
+
+@pytest.mark.integration
+def test_an_fmu_is_instantiated_many_times_in_one_process(fmus):
+    """pythonfmu 0.7 drops a reference to the FMU script's namespace at every
+    instantiation (fmus.bundle.KEEP_NAMESPACE); without the compensation the
+    second instance failed with "module has no attribute 'TankMotion'"."""
+    r = subprocess.run([sys.executable, "-c", MANY, str(fmus["TankMotion"])], capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 0 and r.stdout.strip() == "12 instances", r.stderr[-1500:]

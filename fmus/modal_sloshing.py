@@ -1,10 +1,8 @@
-"""ModalSloshing FMU: the Boussinesq modal system (modal_core) driven by the
-nine tank kinematics; outputs the probe elevations at x/L = 0.95, 0.99, 1,
-the liquid loads and a validity flag (DESIGN section 6). Inputs are held
-over each communication step (FMI 2.0 gives no input derivatives here)."""
-
-from pythonfmu import Fmi2Causality, Fmi2Slave
-from pythonfmu.enums import Fmi2Status
+"""The ModalSloshing FMU's model: the Boussinesq modal system (modal_core)
+driven by the nine tank kinematics; outputs the probe elevations at x/L =
+0.95, 0.99, 1, the liquid loads and a validity flag (DESIGN section 6), and
+in FMI 3.0 the free-surface profile as an array. Inputs are held over each
+communication step (the FMUs take no input derivatives)."""
 
 from fmus import adapter
 from modal_core.observe import NOT_FINITE
@@ -15,20 +13,25 @@ _DESCRIPTIONS = {**adapter.SOLVER_OUTPUT_DESCRIPTIONS,
                  "valid": "true while the state is inside the range of the modal model"}
 
 
-class ModalSloshing(Fmi2Slave):
-    author = "slosh"
-    description = "Boussinesq modal sloshing model (Antuono et al., eqs. III.3-III.9)"
+class ModalSloshingModel:
+    """Boussinesq modal sloshing model (Antuono et al., eqs. III.3-III.9)"""
+
+    PARAMETERS = MODAL_PARAMETERS
+    STATE_ATTRS = ("_refusal", "_initialized", "_warned")
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
+        self.author, self.description = "slosh", self.__doc__
         self._refusal = None
         self._initialized = False
         self._solver = None
         self._warned = False
         adapter.register_parameters(self, MODAL_PARAMETERS)
-        adapter.register_kinematics(self, Fmi2Causality.input)
+        adapter.register_kinematics(self, "input")
         adapter.register_outputs(self, tuple(PROBE_OUTPUTS) + LOAD_OUTPUTS + ("valid",),
                                  _DESCRIPTIONS, boolean=("valid",))
+        adapter.register_profile(self)
+        self.API.finish(self)
 
     def exit_initialization_mode(self):
         from modal_core import ModalConfig, ModalSolver
@@ -44,9 +47,9 @@ class ModalSloshing(Fmi2Slave):
                 length=tank.length, breadth=tank.breadth, depth=fluid.depth,
                 viscosity=fluid.viscosity, density=fluid.density, modes=modal.modes, dt=modal.dt,
                 axis=(p["roll_axis_x"], p["roll_axis_y"]), steepness_limit=modal.steepness_limit))
-            self._x = [x * tank.length for x in PROBE_OUTPUTS.values()]
+            self._x = [x * tank.length for x in adapter.probe_points(self)]
             for w in range_warnings(tank.length, tank.breadth, fluid.depth, fluid.viscosity):
-                self.log(w, Fmi2Status.warning)
+                self.log(w, self.API.Status.warning)
             self._publish()
             self._initialized = True
         except SceneError as exc:
@@ -56,15 +59,14 @@ class ModalSloshing(Fmi2Slave):
 
     def _publish(self):
         s = self._solver
-        for name, value in zip(PROBE_OUTPUTS, s.elevation(self._x)):
-            setattr(self, name, float(value))
+        adapter.publish_elevations(self, s.elevation(self._x))
         for name, value in zip(LOAD_OUTPUTS, s.loads()):
             setattr(self, name, float(value))
         v = s.validity()
         self.valid = v.ok
         if not v.ok and not self._warned:
             self._warned = True
-            self.log(f"at t = {s.t:.6g} s the modal state left its range: {v.reason}", Fmi2Status.warning)
+            self.log(f"at t = {s.t:.6g} s the modal state left its range: {v.reason}", self.API.Status.warning)
         return v
 
     def _step(self, t, dt):
@@ -81,6 +83,3 @@ class ModalSloshing(Fmi2Slave):
 
     def do_step(self, current_time, step_size):
         return adapter.guarded(self, "ModalSloshing.do_step", self._step, current_time, step_size)
-
-
-adapter.with_fmu_state(ModalSloshing, ("_refusal", "_initialized", "_warned"), MODAL_PARAMETERS)

@@ -1,12 +1,10 @@
-"""SPHSloshing FMU: the delta-SPH solver (sph_core) driven by the nine tank
-kinematics, with the same outputs as ModalSloshing plus diagnostics; sub-steps
-internally with the kinematics held over each communication step, and can
-write VTK particle snapshots at a chosen interval."""
+"""The SPHSloshing FMU's model: the delta-SPH solver (sph_core) driven by the
+nine tank kinematics, with the same outputs as ModalSloshing (the profile
+array in FMI 3.0 included) plus diagnostics; sub-steps internally with the
+kinematics held over each communication step, and can write VTK particle
+snapshots at a chosen interval."""
 
 from pathlib import Path
-
-from pythonfmu import Fmi2Causality, Fmi2Slave
-from pythonfmu.enums import Fmi2Status
 
 from fmus import adapter
 from fmus.parameters import (DIAGNOSTIC_OUTPUTS, KINEMATICS, LOAD_OUTPUTS, PROBE_OUTPUTS,
@@ -24,12 +22,15 @@ _DESCRIPTIONS = {
 }
 
 
-class SPHSloshing(Fmi2Slave):
-    author = "slosh"
-    description = "2D delta-SPH sloshing solver (Antuono et al., eq. II.1)"
+class SPHSloshingModel:
+    """2D delta-SPH sloshing solver (Antuono et al., eq. II.1)"""
+
+    PARAMETERS = SPH_PARAMETERS
+    STATE_ATTRS = ("_refusal", "_initialized", "_warned", "_next_snapshot", "_snapshots", "_reflections")
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
+        self.author, self.description = "slosh", self.__doc__
         self._refusal = None
         self._initialized = False
         self._solver = None
@@ -38,9 +39,11 @@ class SPHSloshing(Fmi2Slave):
         self._snapshots = 0
         self._reflections = 0
         adapter.register_parameters(self, SPH_PARAMETERS)
-        adapter.register_kinematics(self, Fmi2Causality.input)
+        adapter.register_kinematics(self, "input")
         adapter.register_outputs(self, tuple(PROBE_OUTPUTS) + LOAD_OUTPUTS + ("valid",) + DIAGNOSTIC_OUTPUTS,
                                  _DESCRIPTIONS, boolean=("valid",))
+        adapter.register_profile(self)
+        self.API.finish(self)
 
     def exit_initialization_mode(self):
         from scene import SceneError, sph_from_dict
@@ -66,7 +69,7 @@ class SPHSloshing(Fmi2Slave):
                             settle=sp.settle, walls=sp.walls, shifting=sp.shifting)
             self._interval = sp.snapshot_interval
             self._dir = Path(p["snapshot_dir"] or ".")
-            self._solver = SPHSolver(cfg, [x * tank.length for x in PROBE_OUTPUTS.values()])
+            self._solver = SPHSolver(cfg, [x * tank.length for x in adapter.probe_points(self)])
             self._publish()
             self._initialized = True
         except SceneError as exc:
@@ -80,14 +83,13 @@ class SPHSloshing(Fmi2Slave):
         s = self._solver
         for name, value in zip(LOAD_OUTPUTS, s.loads()):  # first: its stages serve the probes too
             setattr(self, name, float(value))
-        for name, value in zip(PROBE_OUTPUTS, s.elevations()):
-            setattr(self, name, float(value))
+        adapter.publish_elevations(self, s.elevations())
         d = s.diagnostics()
         self.particles, self.time_step, self.steps = float(d["particles"]), d["dt"], float(d["steps"])
         self.time_step_min, self.wall_reflections = d["dt_min"], float(d["reflections"])
         if d["reflections"] > self._reflections:
             self.log(f"at t = {s.t:.6g} s the wall safety net put {d['reflections'] - self._reflections} "
-                     f"particle(s) back into the tank ({d['reflections']} so far)", Fmi2Status.warning)
+                     f"particle(s) back into the tank ({d['reflections']} so far)", self.API.Status.warning)
             self._reflections = d["reflections"]
         self.rho_min, self.rho_max, self.kinetic_energy = d["rho_min"], d["rho_max"], d["kinetic_energy"]
         self.mach = d["mach"]
@@ -95,7 +97,7 @@ class SPHSloshing(Fmi2Slave):
             self._warned = True
             self.log(f"at t = {s.t:.6g} s the Mach number reached {self.mach:.3g} > {MACH_MAX}: the flow is too "
                      f"fast for c0 = {s.c0:.4g} m/s (pressure errors ~ Mach^2); raise sound_speed to about "
-                     f"{self.mach * s.c0 / MACH_MAX:.3g} m/s", Fmi2Status.warning)
+                     f"{self.mach * s.c0 / MACH_MAX:.3g} m/s", self.API.Status.warning)
         if self._interval > 0.0 and s.t >= self._next_snapshot - 1e-12:
             from fmus.vtk import write_particles
             write_particles(self._dir / f"sph_{self._snapshots:05d}.vtk", s.snapshot(), s.t)
@@ -118,8 +120,3 @@ class SPHSloshing(Fmi2Slave):
 
     def do_step(self, current_time, step_size):
         return adapter.guarded(self, "SPHSloshing.do_step", self._step, current_time, step_size)
-
-
-adapter.with_fmu_state(SPHSloshing, ("_refusal", "_initialized", "_warned", "_next_snapshot", "_snapshots",
-                                       "_reflections"),
-                       SPH_PARAMETERS)

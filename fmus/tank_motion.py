@@ -1,24 +1,28 @@
-"""TankMotion FMU: the nine tank kinematics of DESIGN section 2 (sway, heave,
-roll; harmonic or tabulated, with the ramp of eq. III.10) as outputs."""
-
-from pythonfmu import Fmi2Causality, Fmi2Slave
+"""The TankMotion FMU's model: the nine tank kinematics of DESIGN section 2
+(sway, heave, roll; harmonic or tabulated, with the ramp of eq. III.10) as
+outputs. An FMU class for FMI 2.0 or 3.0 is made of it by fmus.adapter.fmu_class
+(the FMU scripts are written by fmus.bundle)."""
 
 from fmus import adapter
 from fmus.parameters import KINEMATICS, MOTION_PARAMETERS, motion_section, parameter_name
 
 
-class TankMotion(Fmi2Slave):
-    author = "slosh"
-    description = "Tank kinematics (sway, heave, roll) with exact velocities and accelerations"
+class TankMotionModel:
+    """Tank kinematics (sway, heave, roll) with exact velocities and accelerations"""
+
+    PARAMETERS = MOTION_PARAMETERS
+    STATE_ATTRS = ("_refusal", "_initialized", "_start")
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
+        self.author, self.description = "slosh", self.__doc__
         self._refusal = None
         self._initialized = False
         self._motion = None
         self._start = 0.0
         adapter.register_parameters(self, MOTION_PARAMETERS)
-        adapter.register_kinematics(self, Fmi2Causality.output)
+        adapter.register_kinematics(self, "output")
+        self.API.finish(self)
 
     def setup_experiment(self, start_time, stop_time=None, tolerance=None):
         self._start = start_time
@@ -45,6 +49,3 @@ class TankMotion(Fmi2Slave):
 
     def do_step(self, current_time, step_size):
         return adapter.guarded(self, "TankMotion.do_step", self._publish, current_time + step_size)
-
-
-adapter.with_fmu_state(TankMotion, ("_refusal", "_initialized", "_start"), MOTION_PARAMETERS)
