@@ -6,6 +6,7 @@ and number of periods produced it."""
 from pathlib import Path
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -36,21 +37,32 @@ def rao(path, title, curves, column, depth, caption) -> Path:
     return _save(fig, Path(path), caption)
 
 
-def snapshots(path, title, panels, length, depth, caption) -> Path:
-    """panels: [(t, sph_x, sph_y, modal_x, modal_eta or None)]: particles and, as
-    diamonds, the modal free surface h + eta."""
-    fig, axes = plt.subplots(len(panels), 1, figsize=(9, 1.6 * len(panels) + 0.6), sharex=True)
-    for ax, (t, x, y, mx, meta) in zip(list(axes) if len(panels) > 1 else [axes], panels):
-        ax.scatter(x, y, s=1.5, c="tab:blue", lw=0, label="SPH particles")
+def snapshots(path, title, panels, length, depth, caption, density=1000.0, g=9.81) -> Path:
+    """panels: [(t, sph_x, sph_y, modal_x, modal_eta or None, sph_p)]: particles
+    coloured by p / (rho g h) (one colour scale for all panels, from the 1st
+    to the 99th percentile of all their pressures) and, as diamonds, the
+    modal free surface h + eta."""
+    fig = plt.figure(figsize=(9.4, 1.6 * len(panels) + 0.6))
+    grid = fig.add_gridspec(len(panels), 2, width_ratios=(60, 1))
+    axes = [fig.add_subplot(grid[0, 0])]
+    axes += [fig.add_subplot(grid[i, 0], sharex=axes[0]) for i in range(1, len(panels))]
+    scale = density * g * depth
+    lo, hi = np.percentile(np.concatenate([p for *_, p in panels]) / scale, (1, 99))
+    for ax, (t, x, y, mx, meta, p) in zip(axes, panels):
+        dots = ax.scatter(x, y, s=min(8.0, max(1.5, 4000 / x.size)), c=p / scale, cmap="viridis", vmin=lo, vmax=hi,
+                          lw=0, label="SPH particles")
         if meta is not None:
             ax.plot(mx, depth + meta, "kd", ms=3, mfc="none", label="modal h + eta")
         ax.set_ylabel("y [m]")
         ax.set_xlim(0, length)
         ax.set_ylim(0, max(2.2 * depth, float(max(y.max(), (depth + meta).max() if meta is not None else 0)) * 1.05))
         ax.text(0.01, 0.85, f"t = {t:.2f} s", transform=ax.transAxes, fontsize=8)
+        if ax is not axes[-1]:
+            ax.tick_params(labelbottom=False)
     ax.set_xlabel("x [m]")
-    (axes[0] if len(panels) > 1 else axes).set_title(title)
-    (axes[0] if len(panels) > 1 else axes).legend(fontsize=7, loc="upper right")
+    axes[0].set_title(title)
+    axes[0].legend(fontsize=7, loc="upper right")
+    fig.colorbar(dots, cax=fig.add_subplot(grid[:, 1]), label="p / (rho g h) [-]")
     return _save(fig, Path(path), caption)
 
 

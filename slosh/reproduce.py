@@ -33,18 +33,19 @@ class Settings:
     snapshot_periods: float   # forcing periods run before the snapshot period
     beating_periods: tuple    # (modal, SPH) periods of Fig. 7
     general_t_end: float      # [s] of Figs. 8-9
+    insean_periods: int       # forcing periods after the ramp of the INSEAN runs (Figs. 12-13: the last one)
 
 
 QUICK = Settings("quick", 4.0, 32,
                  {"lr1": (0.8, 1.3, 0.02), "lr2": (0.8, 1.3, 0.02), "insean": (0.9, 1.5, 0.05)}, 100,
                  {"lr1": (0.95, 1.1), "lr2": (0.95, 1.1), "insean": (1.231, 1.319)}, 3, 2,
-                 2.0, (200, 8), 20.0)
+                 2.0, (200, 8), 20.0, 4)
 FULL = Settings("full", 20.0, 64,
                 {"lr1": (0.8, 1.3, 0.01), "lr2": (0.8, 1.3, 0.01), "insean": (0.9, 1.5, 0.01)}, 400,
                 {"lr1": tuple(np.round(np.arange(0.8, 1.301, 0.02), 3)),
                  "lr2": tuple(np.round(np.arange(0.8, 1.301, 0.02), 3)),
                  "insean": tuple(np.round(np.arange(0.9, 1.501, 0.04), 3))}, 100, 5,
-                 20.0, (2000, 400), 120.0)
+                 20.0, (2000, 400), 120.0, 12)
 
 
 def _scene(name, settings, extra=()):
@@ -92,22 +93,29 @@ def _rao(name, settings, out, scheduler, metrics, times):
     return scene, modal, sph
 
 
-def lockstep(scene, t_end, snap_times=(), probe=0.95, profile_points=49):
+def lockstep(scene, t_end, snap_times=(), probe=0.95, profile_points=49, probes=(), record_dt=0.02):
     """SPH and modal driven by the same kinematics to t_end. Returns the time
-    series of eta at x/L = probe (both, every ~0.02 s) and, at each snap time,
-    the particles, the modal profile and the SPH surface profile."""
+    series of eta at x/L = probe (both, every ~record_dt) and of SPH eta at
+    x/L = probes ("sph_probes", one column each) and, at each snap time, the
+    particles with their pressure, the modal profile and the SPH surface profile."""
     from modal_core import ModalSolver
     from motion import Motion
     from sph_core import SPHFailure, SPHSolver
 
     L = scene.tank.length
     grid = np.linspace(0.0, L, profile_points)
-    sph = SPHSolver(sph_config(scene), np.concatenate([[probe * L], grid]))
+    xs = np.concatenate([[probe * L], np.asarray(probes, dtype=float) * L])
+    sph = SPHSolver(sph_config(scene), np.concatenate([xs, grid]))
     modal, motion = ModalSolver(modal_config(scene)), Motion(scene.motion_config())
     h = sph.dt
     n = int(math.ceil(t_end / h))
-    every = max(1, int(round(0.02 / h)))
-    t_rec, e_sph, e_modal, snaps = [], [], [], []
+    every = max(1, int(round(record_dt / h)))
+    t_rec, e_sph, e_modal, e_probes, snaps = [], [], [], [], []
+
+    def snap(t, eta, valid):
+        return {"t": t, "x": sph.S[0].copy(), "y": sph.S[1].copy(), "p": sph.snapshot()["p"], "grid": grid,
+                "modal": modal.elevation(grid) if valid else None, "sph": eta[xs.size:].copy()}
+
     pending = sorted(snap_times)
     failure = ""
     for k in range(n + 1):
@@ -117,11 +125,11 @@ def lockstep(scene, t_end, snap_times=(), probe=0.95, profile_points=49):
             valid = modal.validity().ok
             t_rec.append(t)
             e_sph.append(eta[0])
+            e_probes.append(eta[1:xs.size].copy())
             e_modal.append(modal.elevation([probe * L])[0] if valid else np.nan)
             if pending and t >= pending[0] - 0.5 * h:
                 pending.pop(0)
-                snaps.append({"t": t, "x": sph.S[0].copy(), "y": sph.S[1].copy(), "grid": grid,
-                              "modal": modal.elevation(grid) if valid else None, "sph": eta[1:].copy()})
+                snaps.append(snap(t, eta, valid))
         if k == n:
             break
         kin = motion(t)
@@ -129,13 +137,28 @@ def lockstep(scene, t_end, snap_times=(), probe=0.95, profile_points=49):
             sph.advance(t, h, kin)
         except SPHFailure as exc:  # keep the state it failed in as the last panel
             failure = str(exc)
-            valid = modal.validity().ok
-            snaps.append({"t": sph.t, "x": sph.S[0].copy(), "y": sph.S[1].copy(), "grid": grid,
-                          "modal": modal.elevation(grid) if valid else None, "sph": sph.elevations()[1:]})
+            snaps.append(snap(sph.t, sph.elevations(), modal.validity().ok))
             break
         modal.advance(t, h, kin)
     return {"t": np.array(t_rec), "sph": np.array(e_sph), "modal": np.array(e_modal), "snaps": snaps,
-            "failure": failure, "particles": sph.nf}
+            "sph_probes": np.array(e_probes).reshape(len(t_rec), len(probes)),
+            "failure": failure, "particles": sph.nf, "t_reached": sph.t}
+
+
+def bore_table(t, eta, period, depth):
+    """Per forcing period k (t in [k T, (k+1) T)) and probe (columns of eta):
+    the arrival of the bore front, the time of the steepest rise of eta
+    there (largest d eta/dt, central differences of the record), counted
+    from the period's start [s], and the peak eta/h. Periods the run did
+    not complete are left out."""
+    rate = np.gradient(eta, t, axis=0)
+    rows = []
+    for k in range(int(np.floor(t[-1] / period + 1e-9))):
+        inside = (t >= k * period) & (t < (k + 1) * period)
+        cells = [(float(t[inside][np.argmax(r)] - k * period), float(e.max()) / depth)
+                 for e, r in zip(eta[inside].T, rate[inside].T)]
+        rows.append((k + 1, cells))
+    return rows
 
 
 def _snap_times(scene, settings, n_panels=4):
@@ -205,8 +228,9 @@ def reproduce(settings: Settings, out_dir, scheduler="local") -> dict:
         scene.fluid.depth, _caption(scene, settings, f"{t_end:g} s", run["particles"]))
     files["fig09"] = figures.snapshots(
         out / "fig09_snapshots_general2d.png", "general 2D motion: SPH particles, modal h + eta",
-        [(s["t"], s["x"], s["y"], s["grid"], s["modal"]) for s in run["snaps"]], scene.tank.length,
-        scene.fluid.depth, _caption(scene, settings, f"last period of {t_end:g} s", run["particles"]))
+        [(s["t"], s["x"], s["y"], s["grid"], s["modal"], s["p"]) for s in run["snaps"]], scene.tank.length,
+        scene.fluid.depth, _caption(scene, settings, f"last period of {t_end:g} s", run["particles"]),
+        density=scene.fluid.density)
     half = run["t"] >= 0.5 * t_end
     diff = run["sph"][half] - run["modal"][half]
     metrics.append(("general2d", "sph vs modal", "RMS difference / RMS of modal at x/L = 0.95, second half",
@@ -225,13 +249,19 @@ def reproduce(settings: Settings, out_dir, scheduler="local") -> dict:
             _caption(scene, settings, f"modal points out of range left out "
                      f"({sum(1 - r['valid'] for r in modal)} of {len(modal)})"))
         times[fig] = times["rao insean"]
+    bores = {}
     for ratio, fig in ((1.231, "fig12"), (1.319, "fig13")):
-        files[fig], run, scene = _snapshot_case("insean", ratio, fig, settings, out, times)
+        files[fig], run, scene = _snapshot_case("insean", ratio, fig, settings, out, times,
+                                                periods=settings.insean_periods, probes=BORE_PROBES)
         flagged = sum(s["modal"] is None for s in run["snaps"])
         metrics.append(("insean", "modal", f"snapshots at omega/omega_r = {ratio} where the modal state left its range",
                         f"{flagged} of {len(run['snaps'])}"))
+        metrics.append(("insean", "sph", f"omega/omega_r = {ratio}: time reached of ramp + {settings.insean_periods} "
+                        f"periods", f"{run['t_reached']:.2f} of {run['t_end']:.2f} s"
+                        + (f" (stopped: {run['failure']})" if run["failure"] else "")))
+        bores[ratio] = (run, bore_table(run["t"], run["sph_probes"], run["period"], scene.fluid.depth))
 
-    report = _report(settings, files, metrics, times)
+    report = _report(settings, files, metrics, times) + _bore_report(settings, bores)
     (out / "report.md").write_text(report)
     (out / "report.json").write_text(json.dumps({"settings": asdict(settings), "metrics": metrics,
                                                  "wall_s": times, "files": {k: str(v) for k, v in files.items()}},
@@ -239,20 +269,29 @@ def reproduce(settings: Settings, out_dir, scheduler="local") -> dict:
     return {"files": files, "metrics": metrics, "times": times}
 
 
-def _snapshot_case(name, ratio, fig, settings, out, times):
-    """Four instants of one period after the ramp and settings.snapshot_periods:
-    SPH particles with the modal free surface where the modal state is in range."""
+def _snapshot_case(name, ratio, fig, settings, out, times, periods=None, probes=()):
+    """Four instants of one period after the ramp and settings.snapshot_periods
+    (or in the last of `periods` after the ramp): SPH particles coloured by
+    pressure, with the modal free surface where the modal state is in range;
+    the run also records SPH eta at x/L = probes."""
     t0 = time.perf_counter()
     scene = _scene(name, settings, [f"motion.sway.omega_ratio={ratio}"])
-    snap, t_end = _snap_times(scene, settings)
-    run = lockstep(scene, t_end, snap)
+    T = 2 * math.pi / scene.motion.sway.omega
+    if periods is None:
+        snap, t_end = _snap_times(scene, settings)
+    else:
+        t_end = scene.motion.ramp_duration + periods * T
+        snap = [t_end - T + i * T / 4 for i in range(4)]
+    run = lockstep(scene, t_end, snap, probes=probes, record_dt=min(0.02, T / 200))
+    run["t_end"], run["period"] = t_end, T
     path = figures.snapshots(
         out / f"{fig}_snapshots_{name}_{ratio}.png",
         f"{name}, omega/omega_r = {ratio}: SPH particles, modal h + eta (where in range)",
-        [(s["t"], s["x"], s["y"], s["grid"], s["modal"]) for s in run["snaps"]], scene.tank.length,
-        scene.fluid.depth, _caption(scene, settings, f"ramp + {settings.snapshot_periods:g} periods"
+        [(s["t"], s["x"], s["y"], s["grid"], s["modal"], s["p"]) for s in run["snaps"]], scene.tank.length,
+        scene.fluid.depth, _caption(scene, settings, (f"ramp + {settings.snapshot_periods:g} periods" if periods is None
+                                                      else f"the last of ramp + {periods} periods")
                                     + (f"; SPH stopped: {run['failure']}" if run["failure"] else ""),
-                                    run["particles"]))
+                                    run["particles"]), density=scene.fluid.density)
     times[fig] = time.perf_counter() - t0
     return path, run, scene
 
@@ -284,6 +323,25 @@ def _modulation(series, T, ramp):
     f = np.fft.rfftfreq(maxima.size)
     i = int(np.argmax(spec[1:]) + 1)
     return f"{1 / f[i]:.1f} (paper: 18)"
+
+
+BORE_PROBES = (0.95, 0.99, 1.0)  # x/L of the bore table (the paper's probes)
+
+
+def _bore_report(settings, bores) -> str:
+    """report.md section: per INSEAN case and forcing period, bore arrival and peak at the probes."""
+    lines = ["", f"## INSEAN bores (SPH, h/dx = {settings.sph_resolution:g})", "",
+             "Per forcing period k (t from (k-1) T to k T, the ramp included): the arrival of the bore "
+             "front at each probe (the time of the steepest rise of eta there), counted from the start of "
+             "the period, and the peak eta/h."]
+    for ratio, (run, rows) in bores.items():
+        lines += ["", f"omega/omega_r = {ratio}: T = {run['period']:.3f} s, run to t = {run['t_reached']:.2f} s "
+                  f"of {run['t_end']:.2f} s, {run['particles']} particles"
+                  + (f"; stopped: {run['failure']}" if run["failure"] else ""), "",
+                  "| period | " + " | ".join(f"x/L = {x:g}: arrival [s], peak eta/h" for x in BORE_PROBES) + " |",
+                  "|---|" + "---|" * len(BORE_PROBES)]
+        lines += [f"| {k} | " + " | ".join(f"{a:.3f}, {p:.2f}" for a, p in cells) + " |" for k, cells in rows]
+    return "\n".join(lines) + "\n"
 
 
 def _report(settings, files, metrics, times) -> str:
