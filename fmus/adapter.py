@@ -23,7 +23,7 @@ import traceback
 import numpy as np
 
 from fmus.archive import pack, unpack
-from fmus.parameters import KINEMATICS, PROBE_OUTPUTS, PROFILE_X
+from fmus.parameters import KINEMATICS, PROBE_OUTPUTS, PROFILE_X, parameter_name
 from scene import G
 
 
@@ -77,6 +77,20 @@ def register_kinematics(slave, causality):
                                                    description=f"tank {name.replace('_', ' ')}"))
 
 
+def start_solver(slave, parameters, outputs, descriptions) -> None:
+    """The start of a solver model's __init__: no solver yet, not refused,
+    not initialized, no warning given; its variables: the parameters, the
+    nine kinematics as inputs, the outputs (`valid` boolean) and, in FMI
+    3.0, the profile."""
+    slave.author, slave.description = "slosh", slave.__doc__
+    slave._refusal, slave._initialized, slave._solver, slave._warned = None, False, None, False
+    register_parameters(slave, parameters)
+    register_kinematics(slave, "input")
+    register_outputs(slave, outputs, descriptions, boolean=("valid",))
+    register_profile(slave)
+    slave.API.finish(slave)
+
+
 def register_profile(slave) -> None:
     """The free-surface profile eta(x) at x/L = PROFILE_X as one array output,
     where the FMI version has arrays (3.0)."""
@@ -123,6 +137,22 @@ def guarded(slave, what, fn, *args):
     except Exception as exc:  # an FMU must not crash its host
         log_error(slave, f"{what} failed: {exc}\n{traceback.format_exc(limit=3)}")
         return False
+
+
+def initialize(slave, build) -> None:
+    """exitInitializationMode of a model: build() makes its state from the
+    parameters and publishes the outputs. A bad parameter (SceneError) is
+    refused naming the FMU parameter and its range, any other error with the
+    FMU's name; the instance then refuses its steps (see the module's docstring)."""
+    from scene import SceneError
+
+    try:
+        build()
+        slave._initialized = True
+    except SceneError as exc:
+        refuse(slave, f"parameter {parameter_name(slave.PARAMETERS, exc.field)}: {exc}")
+    except Exception as exc:
+        refuse(slave, f"{type(slave).__name__} initialisation failed: {exc}")
 
 
 def refuse(slave, message):

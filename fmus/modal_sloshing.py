@@ -6,8 +6,7 @@ communication step (the FMUs take no input derivatives)."""
 
 from fmus import adapter
 from modal_core.observe import NOT_FINITE
-from fmus.parameters import (KINEMATICS, LOAD_OUTPUTS, MODAL_PARAMETERS, PROBE_OUTPUTS,
-                             parameter_name)
+from fmus.parameters import KINEMATICS, LOAD_OUTPUTS, MODAL_PARAMETERS, PROBE_OUTPUTS
 
 _DESCRIPTIONS = {**adapter.SOLVER_OUTPUT_DESCRIPTIONS,
                  "valid": "true while the state is inside the range of the modal model"}
@@ -21,41 +20,29 @@ class ModalSloshingModel:
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        self.author, self.description = "slosh", self.__doc__
-        self._refusal = None
-        self._initialized = False
-        self._solver = None
-        self._warned = False
-        adapter.register_parameters(self, MODAL_PARAMETERS)
-        adapter.register_kinematics(self, "input")
-        adapter.register_outputs(self, tuple(PROBE_OUTPUTS) + LOAD_OUTPUTS + ("valid",),
-                                 _DESCRIPTIONS, boolean=("valid",))
-        adapter.register_profile(self)
-        self.API.finish(self)
+        adapter.start_solver(self, MODAL_PARAMETERS, tuple(PROBE_OUTPUTS) + LOAD_OUTPUTS + ("valid",), _DESCRIPTIONS)
 
     def exit_initialization_mode(self):
+        adapter.initialize(self, self._build)
+
+    def _build(self):
+        """The modal solver of the parameters (their errors: adapter.initialize)."""
         from modal_core import ModalConfig, ModalSolver
         from modal_core.coefficients import range_warnings
-        from scene import SceneError, modal_from_dict
+        from scene import modal_from_dict
 
         p = adapter.parameter_values(self, MODAL_PARAMETERS)
-        try:
-            tank, fluid = adapter.tank_and_fluid(p)
-            modal = modal_from_dict({"modes": p["modes"], "dt": p["solver_step"],
-                                     "steepness_limit": p["steepness_limit"]})
-            self._solver = ModalSolver(ModalConfig(
-                length=tank.length, breadth=tank.breadth, depth=fluid.depth,
-                viscosity=fluid.viscosity, density=fluid.density, modes=modal.modes, dt=modal.dt,
-                axis=(p["roll_axis_x"], p["roll_axis_y"]), steepness_limit=modal.steepness_limit))
-            self._x = [x * tank.length for x in adapter.probe_points(self)]
-            for w in range_warnings(tank.length, tank.breadth, fluid.depth, fluid.viscosity):
-                self.log(w, self.API.Status.warning)
-            self._publish()
-            self._initialized = True
-        except SceneError as exc:
-            adapter.refuse(self, f"parameter {parameter_name(MODAL_PARAMETERS, exc.field)}: {exc}")
-        except Exception as exc:
-            adapter.refuse(self, f"ModalSloshing initialisation failed: {exc}")
+        tank, fluid = adapter.tank_and_fluid(p)
+        modal = modal_from_dict({"modes": p["modes"], "dt": p["solver_step"],
+                                 "steepness_limit": p["steepness_limit"]})
+        self._solver = ModalSolver(ModalConfig(
+            length=tank.length, breadth=tank.breadth, depth=fluid.depth,
+            viscosity=fluid.viscosity, density=fluid.density, modes=modal.modes, dt=modal.dt,
+            axis=(p["roll_axis_x"], p["roll_axis_y"]), steepness_limit=modal.steepness_limit))
+        self._x = [x * tank.length for x in adapter.probe_points(self)]
+        for w in range_warnings(tank.length, tank.breadth, fluid.depth, fluid.viscosity):
+            self.log(w, self.API.Status.warning)
+        self._publish()
 
     def _publish(self):
         s = self._solver

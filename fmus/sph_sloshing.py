@@ -8,7 +8,7 @@ from pathlib import Path
 
 from fmus import adapter
 from fmus.parameters import (DIAGNOSTIC_OUTPUTS, KINEMATICS, LOAD_OUTPUTS, PROBE_OUTPUTS,
-                             SPH_PARAMETERS, parameter_name)
+                             SPH_PARAMETERS)
 
 _DESCRIPTIONS = {
     **adapter.SOLVER_OUTPUT_DESCRIPTIONS,
@@ -30,52 +30,39 @@ class SPHSloshingModel:
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
-        self.author, self.description = "slosh", self.__doc__
-        self._refusal = None
-        self._initialized = False
-        self._solver = None
-        self._warned = False
-        self._next_snapshot = 0.0
-        self._snapshots = 0
-        self._reflections = 0
-        adapter.register_parameters(self, SPH_PARAMETERS)
-        adapter.register_kinematics(self, "input")
-        adapter.register_outputs(self, tuple(PROBE_OUTPUTS) + LOAD_OUTPUTS + ("valid",) + DIAGNOSTIC_OUTPUTS,
-                                 _DESCRIPTIONS, boolean=("valid",))
-        adapter.register_profile(self)
-        self.API.finish(self)
+        self._next_snapshot, self._snapshots, self._reflections = 0.0, 0, 0
+        adapter.start_solver(self, SPH_PARAMETERS,
+                             tuple(PROBE_OUTPUTS) + LOAD_OUTPUTS + ("valid",) + DIAGNOSTIC_OUTPUTS, _DESCRIPTIONS)
 
     def exit_initialization_mode(self):
+        adapter.initialize(self, self._build)
+
+    def _build(self):
+        """The SPH solver of the parameters (their errors: adapter.initialize)."""
         from scene import SceneError, sph_from_dict
         from sph_core import SPHConfig, SPHSolver
 
         p = adapter.parameter_values(self, SPH_PARAMETERS)
-        try:
-            tank, fluid = adapter.tank_and_fluid(p)
-            block = [p["block_width"], p["block_height"]] if p["block_width"] > 0 else []
-            sp = sph_from_dict({"resolution": p["resolution"], "viscosity": p["sph_viscosity"],
-                                "eps_over_dx": p["eps_over_dx"], "cfl": p["cfl"],
-                                "sound_speed": p["sound_speed"], "block": block,
-                                "snapshot_interval": p["snapshot_interval"], "settle": p["settle"],
-                                "walls": p["walls"], "shifting": bool(p["shifting"])}, tank, fluid)
-            if not p["gravity_bound"] > 0.0:
-                raise SceneError("sph.gravity_bound", f"must be > 0 m/s^2, got {p['gravity_bound']}")
-            cfg = SPHConfig(length=tank.length, height=tank.height, depth=fluid.depth, breadth=tank.breadth,
-                            density=fluid.density, nu_sph=sp.viscosity, resolution=sp.resolution,
-                            eps_over_dx=sp.eps_over_dx, cfl=sp.cfl, c0=sp.sound_speed,
-                            g_max=p["gravity_bound"], axis=(p["roll_axis_x"], p["roll_axis_y"]),
-                            with_roll=bool(p["with_roll"]),
-                            block_width=block[0] if block else 0.0, block_height=block[1] if block else 0.0,
-                            settle=sp.settle, walls=sp.walls, shifting=sp.shifting)
-            self._interval = sp.snapshot_interval
-            self._dir = Path(p["snapshot_dir"] or ".")
-            self._solver = SPHSolver(cfg, [x * tank.length for x in adapter.probe_points(self)])
-            self._publish()
-            self._initialized = True
-        except SceneError as exc:
-            adapter.refuse(self, f"parameter {parameter_name(SPH_PARAMETERS, exc.field)}: {exc}")
-        except Exception as exc:
-            adapter.refuse(self, f"SPHSloshing initialisation failed: {exc}")
+        tank, fluid = adapter.tank_and_fluid(p)
+        block = [p["block_width"], p["block_height"]] if p["block_width"] > 0 else []
+        sp = sph_from_dict({"resolution": p["resolution"], "viscosity": p["sph_viscosity"],
+                            "eps_over_dx": p["eps_over_dx"], "cfl": p["cfl"],
+                            "sound_speed": p["sound_speed"], "block": block,
+                            "snapshot_interval": p["snapshot_interval"], "settle": p["settle"],
+                            "walls": p["walls"], "shifting": bool(p["shifting"])}, tank, fluid)
+        if not p["gravity_bound"] > 0.0:
+            raise SceneError("sph.gravity_bound", f"must be > 0 m/s^2, got {p['gravity_bound']}")
+        cfg = SPHConfig(length=tank.length, height=tank.height, depth=fluid.depth, breadth=tank.breadth,
+                        density=fluid.density, nu_sph=sp.viscosity, resolution=sp.resolution,
+                        eps_over_dx=sp.eps_over_dx, cfl=sp.cfl, c0=sp.sound_speed,
+                        g_max=p["gravity_bound"], axis=(p["roll_axis_x"], p["roll_axis_y"]),
+                        with_roll=bool(p["with_roll"]),
+                        block_width=block[0] if block else 0.0, block_height=block[1] if block else 0.0,
+                        settle=sp.settle, walls=sp.walls, shifting=sp.shifting)
+        self._interval = sp.snapshot_interval
+        self._dir = Path(p["snapshot_dir"] or ".")
+        self._solver = SPHSolver(cfg, [x * tank.length for x in adapter.probe_points(self)])
+        self._publish()
 
     def _publish(self):
         from sph_core.config import MACH_MAX

@@ -4,7 +4,7 @@ outputs. An FMU class for FMI 2.0 or 3.0 is made of it by fmus.adapter.fmu_class
 (the FMU scripts are written by fmus.bundle)."""
 
 from fmus import adapter
-from fmus.parameters import KINEMATICS, MOTION_PARAMETERS, motion_section, parameter_name
+from fmus.parameters import KINEMATICS, MOTION_PARAMETERS, motion_section
 
 
 class TankMotionModel:
@@ -28,20 +28,18 @@ class TankMotionModel:
         self._start = start_time
 
     def exit_initialization_mode(self):
-        from motion import Motion
-        from scene import SceneError, motion_config, motion_from_dict
+        adapter.initialize(self, self._build)
 
-        try:
-            values = adapter.parameter_values(self, MOTION_PARAMETERS)
-            spec = motion_from_dict(motion_section(values), omega_r=float("nan"),
-                                    default_axis=(self.roll_axis_x, self.roll_axis_y))
-            self._motion = Motion(motion_config(spec))
-            self._publish(self._start)
-            self._initialized = True
-        except SceneError as exc:
-            adapter.refuse(self, f"parameter {parameter_name(MOTION_PARAMETERS, exc.field)}: {exc}")
-        except Exception as exc:
-            adapter.refuse(self, f"TankMotion initialisation failed: {exc}")
+    def _build(self):
+        """The motion of the parameters (their errors: adapter.initialize)."""
+        from motion import Motion
+        from scene import motion_config, motion_from_dict
+
+        values = adapter.parameter_values(self, MOTION_PARAMETERS)
+        spec = motion_from_dict(motion_section(values), omega_r=float("nan"),
+                                default_axis=(self.roll_axis_x, self.roll_axis_y))
+        self._motion = Motion(motion_config(spec))
+        self._publish(self._start)
 
     def _publish(self, t):
         for name, value in zip(KINEMATICS, self._motion(t)):
