@@ -186,15 +186,27 @@ def inputs_usable(slave, t) -> bool:
 # (fmus.archive). fmu_class binds the functions below to an FMU class; the
 # solver (if any) has state()/restore().
 
+def _setup_experiment(slave, start_time, stop_time=None, tolerance=None):
+    slave._start = start_time
+
+
+def _exit_initialization_mode(slave):
+    initialize(slave, slave._build)
+
+
 def fmu_class(model, api):
     """Class decorator of an FMU script: the FMU class `class Name(Fmi2Slave)`
     (or Fmi3Slave), pythonfmu's line that names it, becomes `model` on that
-    base, with api (fmus.fmi2_api, fmus.fmi3_api) and the FMU-state callbacks
-    below. The model declares STATE_ATTRS (private attributes that evolve
-    during a run) and PARAMETERS (its parameter specs, fmus.parameters)."""
+    base, with api (fmus.fmi2_api, fmus.fmi3_api), the FMU-state callbacks
+    below, the start time kept as `_start` and exitInitializationMode through
+    `initialize(slave, model._build)`. The model declares STATE_ATTRS (private
+    attributes that evolve during a run) and PARAMETERS (its parameter specs,
+    fmus.parameters)."""
     def wrap(base):
         cls = type(base.__name__, (model, base), {"API": api, "__module__": base.__module__,
-                                                  "__qualname__": base.__qualname__, "__doc__": model.__doc__})
+                                                  "__qualname__": base.__qualname__, "__doc__": model.__doc__,
+                                                  "setup_experiment": _setup_experiment,
+                                                  "exit_initialization_mode": _exit_initialization_mode})
         cls.PARAMETER_NAMES = tuple(spec[0] for spec in model.PARAMETERS)
         cls._get_fmu_state = get_fmu_state
         cls._set_fmu_state = set_fmu_state

@@ -21,6 +21,7 @@ MODELS = {  # FMU name -> (module of fmus/, model class)
     "TankMotion": ("tank_motion", "TankMotionModel"),
     "ModalSloshing": ("modal_sloshing", "ModalSloshingModel"),
     "SPHSloshing": ("sph_sloshing", "SPHSloshingModel"),
+    "ShipRoll": ("ship_roll", "ShipRollModel"),
 }
 
 

@@ -22,9 +22,6 @@ class ModalSloshingModel:
         super().__init__(**kwargs)
         adapter.start_solver(self, MODAL_PARAMETERS, tuple(PROBE_OUTPUTS) + LOAD_OUTPUTS + ("valid",), _DESCRIPTIONS)
 
-    def exit_initialization_mode(self):
-        adapter.initialize(self, self._build)
-
     def _build(self):
         """The modal solver of the parameters (their errors: adapter.initialize)."""
         from modal_core import ModalConfig, ModalSolver

@@ -57,11 +57,27 @@ SPH_PARAMETERS = TANK_PARAMETERS + (
     ("settle", "sph.settle", float, "s", "damped settling of a layer at rest before t = 0"),
     ("snapshot_dir", "sph.snapshot_dir", str, "", "folder of the VTK snapshots"),
 )
+_RAMP = tuple(p for p in MOTION_PARAMETERS if p[0] in ("ramp_start", "ramp_duration"))
+SHIP_PARAMETERS = (
+    ("roll_inertia", "ship.roll_inertia", float, "kg.m2", "roll inertia I of the ship without the tank liquid"),
+    ("roll_damping", "ship.roll_damping", float, "N.m.s", "linear roll damping b [N m s/rad]"),
+    ("roll_stiffness", "ship.roll_stiffness", float, "N.m", "roll stiffness c [N m/rad] without the tank liquid"),
+    ("liquid_inertia", "ship.liquid_inertia", float, "kg.m2",
+     "frozen tank liquid's inertia about the roll axis, moved to the ship side (0: none)"),
+    ("wave_amplitude", "ship.wave_moment.amplitude", float, "N.m", "wave roll moment amplitude"),
+    ("wave_omega", "ship.wave_moment.omega", float, "rad/s", "wave roll moment frequency"),
+    ("wave_phase", "ship.wave_moment.phase", float, "rad", "wave roll moment phase"),
+) + _RAMP
 DEFAULT_SCENE = "lr1"  # the FMUs' start values and default experiment: `slosh run lr1`
+# ShipRoll's start values (no built-in scene has a ship yet, issue 12): a model ship
+# of 1 kg m^2 whose natural roll frequency is lr1's first sloshing frequency, 5% of
+# critical damping, a wave moment of 0.05 N m at that frequency
+DEFAULT_SHIP = {"roll_inertia": 1.0, "roll_damping": 2 * 0.05 * 2.0425, "roll_stiffness": 2.0425**2,
+                "liquid_inertia": 0.0, "wave_amplitude": 0.05, "wave_omega": 2.0425, "wave_phase": 0.0}
 
 # units of the inputs and outputs (FMI UnitDefinitions; "" : dimensionless)
 PROFILE_X = tuple(k / 100 for k in range(101))  # x/L of the free-surface profile output (FMI 3.0)
-UNITS = {"eta_profile": "m", "sway": "m", "sway_vel": "m/s", "sway_acc": "m/s2", "heave": "m", "heave_vel": "m/s",
+UNITS = {"tank_moment": "N.m", "eta_profile": "m", "sway": "m", "sway_vel": "m/s", "sway_acc": "m/s2", "heave": "m", "heave_vel": "m/s",
          "heave_acc": "m/s2", "roll": "rad", "roll_rate": "rad/s", "roll_acc": "rad/s2",
          "eta_095": "m", "eta_099": "m", "eta_100": "m", "force_x": "N", "force_y": "N", "moment": "N.m",
          "time_step": "s", "time_step_min": "s", "rho_min": "kg/m3", "rho_max": "kg/m3", "kinetic_energy": "J"}
@@ -137,7 +153,7 @@ def default_values() -> dict:
     from scene import load_scene
 
     scene = load_scene(DEFAULT_SCENE)
-    return {**motion_values(scene), **modal_values(scene), **sph_values(scene)}
+    return {**motion_values(scene), **modal_values(scene), **sph_values(scene), **DEFAULT_SHIP}
 
 
 def default_experiment():
@@ -152,12 +168,13 @@ def default_experiment():
 BASE_UNITS = {"m": {"m": 1}, "s": {"s": 1}, "rad": {"rad": 1}, "m/s": {"m": 1, "s": -1},
               "m/s2": {"m": 1, "s": -2}, "rad/s": {"rad": 1, "s": -1}, "rad/s2": {"rad": 1, "s": -2},
               "N": {"kg": 1, "m": 1, "s": -2}, "N.m": {"kg": 1, "m": 2, "s": -2}, "J": {"kg": 1, "m": 2, "s": -2},
-              "kg/m3": {"kg": 1, "m": -3}, "m2/s": {"m": 2, "s": -1}}
+              "kg/m3": {"kg": 1, "m": -3}, "m2/s": {"m": 2, "s": -1},
+              "kg.m2": {"kg": 1, "m": 2}, "N.m.s": {"kg": 1, "m": 2, "s": -1}}
 
 
 def unit_of(name: str) -> str:
     """Unit of an FMU variable ("" if dimensionless or not known)."""
-    for n, _, _, unit, _ in MOTION_PARAMETERS + SPH_PARAMETERS + MODAL_PARAMETERS:
+    for n, _, _, unit, _ in MOTION_PARAMETERS + SPH_PARAMETERS + MODAL_PARAMETERS + SHIP_PARAMETERS:
         if n == name:
             return unit
     return UNITS.get(name, "")

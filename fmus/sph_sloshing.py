@@ -34,9 +34,6 @@ class SPHSloshingModel:
         adapter.start_solver(self, SPH_PARAMETERS,
                              tuple(PROBE_OUTPUTS) + LOAD_OUTPUTS + ("valid",) + DIAGNOSTIC_OUTPUTS, _DESCRIPTIONS)
 
-    def exit_initialization_mode(self):
-        adapter.initialize(self, self._build)
-
     def _build(self):
         """The SPH solver of the parameters (their errors: adapter.initialize)."""
         from scene import SceneError, sph_from_dict

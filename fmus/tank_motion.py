@@ -24,12 +24,6 @@ class TankMotionModel:
         adapter.register_kinematics(self, "output")
         self.API.finish(self)
 
-    def setup_experiment(self, start_time, stop_time=None, tolerance=None):
-        self._start = start_time
-
-    def exit_initialization_mode(self):
-        adapter.initialize(self, self._build)
-
     def _build(self):
         """The motion of the parameters (their errors: adapter.initialize)."""
         from motion import Motion

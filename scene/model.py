@@ -54,6 +54,23 @@ class MotionSpec:
 
 
 @dataclass(frozen=True)
+class ShipSpec:
+    """Roll of the ship without its tank liquid (issue 12; read by
+    scene.parse.ship_from_dict, not yet part of a scene file)."""
+    roll_inertia: float    # I [kg m^2], added inertia included
+    roll_damping: float    # b [N m s/rad]
+    roll_stiffness: float  # c [N m/rad]
+    roll_axis: tuple       # (x0, y0) in the tank frame [m]
+    wave_moment: Dof       # amplitude [N m], omega [rad/s], phase [rad]
+    liquid_inertia: float = 0.0  # frozen tank liquid's inertia about the axis moved to the ship side [kg m^2]
+
+    @property
+    def natural_frequency(self) -> float:
+        """sqrt(c/I) [rad/s] of the ship alone."""
+        return math.sqrt(self.roll_stiffness / self.roll_inertia)
+
+
+@dataclass(frozen=True)
 class RunSpec:
     t_end: float
     comm_step: float = 0.01

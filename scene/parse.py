@@ -10,18 +10,19 @@ from pathlib import Path
 
 from scene.fields import Section, SceneError
 from scene.model import (BUILTIN, COUPLINGS, G, ON_INVALID, SOLVERS, SUMS, WALLS, Dof, Fluid,
-                         ModalSpec, MotionSpec, RunSpec, Scene, SphSpec, Tank, first_natural_frequency)
+                         ModalSpec, MotionSpec, RunSpec, Scene, ShipSpec, SphSpec, Tank, first_natural_frequency)
 
 
-def _dof(sec, omega_r, roll=False):
+def _dof(sec, omega_r, roll=False, unit="m", reference="omega_r"):
+    """A harmonic: amplitude [unit], omega [rad/s] or omega_ratio (to `reference`), phase [rad]."""
     if sec is None:
         return None
     amp_hi = math.pi / 2 if roll else None
     amplitude = sec.num("amplitude", lo=0.0, hi=amp_hi, lo_open=False,
-                        rng="in [0, pi/2) rad" if roll else "in [0, inf) m")
+                        rng="in [0, pi/2) rad" if roll else f"in [0, inf) {unit}")
     has_w, has_r = "omega" in sec.data, "omega_ratio" in sec.data
     if has_w == has_r:
-        raise SceneError(sec.name("omega"), "give exactly one of omega [rad/s] or omega_ratio (to omega_r)")
+        raise SceneError(sec.name("omega"), f"give exactly one of omega [rad/s] or omega_ratio (to {reference})")
     if has_w:
         omega, ratio = sec.num("omega", lo=0.0), None
     else:
@@ -71,6 +72,29 @@ def motion_from_dict(d, omega_r: float, default_axis) -> MotionSpec:
         raise SceneError("motion.table", "a motion table replaces [motion.sway/heave/roll]; give one or the other")
     m.finish()
     return MotionSpec(sway, heave, roll, axis, ramp_start, ramp_duration, table)
+
+
+def ship_from_dict(d) -> ShipSpec:
+    """[ship]: one-degree-of-freedom roll of the ship without the tank liquid
+    (issue 12): inertia > 0 [kg m^2], damping >= 0 [N m s/rad], stiffness > 0
+    [N m/rad], roll axis [x0, y0] in the tank frame [m], the frozen liquid's
+    inertia moved to the ship side >= 0 [kg m^2], and [ship.wave_moment]
+    (amplitude [N m], omega or omega_ratio to sqrt(c/I), phase)."""
+    s = d if isinstance(d, Section) else Section(d, "ship")
+    inertia = s.num("roll_inertia", lo=0.0, rng="in (0, inf) kg m^2")
+    damping = s.num("roll_damping", lo=0.0, lo_open=False, rng="in [0, inf) N m s/rad")
+    stiffness = s.num("roll_stiffness", lo=0.0, rng="in (0, inf) N m/rad")
+    liquid = s.num("liquid_inertia", 0.0, lo=0.0, lo_open=False, rng="in [0, inf) kg m^2")
+    ax = s.get("roll_axis")
+    if (not isinstance(ax, list) or len(ax) != 2
+            or not all(isinstance(a, (int, float)) and not isinstance(a, bool) and math.isfinite(a) for a in ax)):
+        raise SceneError("ship.roll_axis", f"must be [x0, y0], two finite numbers in m, got {ax!r}")
+    ws = s.sub("wave_moment", required=True)
+    wave = _dof(ws, math.sqrt(stiffness / inertia), unit="N m",
+                reference="the ship's natural roll frequency sqrt(roll_stiffness/roll_inertia)")
+    ws.finish()
+    s.finish()
+    return ShipSpec(inertia, damping, stiffness, (float(ax[0]), float(ax[1])), wave, liquid)
 
 
 def modal_from_dict(d) -> ModalSpec:

@@ -12,7 +12,7 @@ def rng():
 
 @pytest.fixture(scope="session")
 def fmus(tmp_path_factory):
-    """The three FMUs, built once per test session."""
+    """The FMUs, built once per test session."""
     from fmus.build import build_fmus
 
     return build_fmus(tmp_path_factory.mktemp("fmus"))

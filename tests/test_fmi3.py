@@ -31,8 +31,8 @@ def test_fmpy_validates_the_fmi3_fmus_and_reads_the_profile_array(fmus3):
         md = read_model_description(str(path))
         assert md.fmiVersion == "3.0"
         units = {v.name: v.unit for v in md.modelVariables}
-        assert units["sway" if name == "TankMotion" else "eta_095"] == "m"
-        if name != "TankMotion":
+        assert units["roll"] == "rad" if name in ("TankMotion", "ShipRoll") else units["eta_095"] == "m"
+        if name in ("ModalSloshing", "SPHSloshing"):
             profile, = [v for v in md.modelVariables if v.name == "eta_profile"]
             assert profile.causality == "output" and int(profile.dimensions[0].start) == len(PROFILE_X) == 101
     res = simulate_fmu(str(fmus3["TankMotion"]), stop_time=0.1, output_interval=0.01)
