@@ -90,8 +90,13 @@ def test_the_ecos_command_line_runs_the_archive_like_slosh_jacobi(reference, tmp
     assert float(data[100][col["motion.sway_amplitude"]]) == 0.005  # the parameter set was applied
 
 
+# The script ends with os._exit: ecospy in a Python host aborts at exit now and
+# then ("corrupted double-linked list", after the results are complete: 1 of 6
+# runs here, once in CI), in the teardown of pythonfmu's embedded state when
+# ecos unloads the FMU libraries inside a Python process (docs/fmus.md). The
+# numbers compared are printed before; the C++ host's exit is asserted above.
 ECOSPY = """
-import ctypes, json, sys
+import ctypes, json, os, sys
 from ecospy import EcosSimulation
 names = json.loads(sys.argv[2])
 sim = EcosSimulation(step_size=0.01, ssp_path=sys.argv[1])
@@ -101,7 +106,8 @@ for _ in range(200):
     sim.step(1)
     out.append([sim.get_real(n.replace(".", "::")) for n in names])
 sim.terminate()
-print(json.dumps(out))
+print(json.dumps(out), flush=True)
+os._exit(0)
 """
 
 
