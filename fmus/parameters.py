@@ -69,11 +69,7 @@ SHIP_PARAMETERS = (
     ("wave_phase", "ship.wave_moment.phase", float, "rad", "wave roll moment phase"),
 ) + _RAMP
 DEFAULT_SCENE = "lr1"  # the FMUs' start values and default experiment: `slosh run lr1`
-# ShipRoll's start values (no built-in scene has a ship yet, issue 12): a model ship
-# of 1 kg m^2 whose natural roll frequency is lr1's first sloshing frequency, 5% of
-# critical damping, a wave moment of 0.05 N m at that frequency
-DEFAULT_SHIP = {"roll_inertia": 1.0, "roll_damping": 2 * 0.05 * 2.0425, "roll_stiffness": 2.0425**2,
-                "liquid_inertia": 0.0, "wave_amplitude": 0.05, "wave_omega": 2.0425, "wave_phase": 0.0}
+
 
 # units of the inputs and outputs (FMI UnitDefinitions; "" : dimensionless)
 PROFILE_X = tuple(k / 100 for k in range(101))  # x/L of the free-surface profile output (FMI 3.0)
@@ -153,7 +149,16 @@ def default_values() -> dict:
     from scene import load_scene
 
     scene = load_scene(DEFAULT_SCENE)
-    return {**motion_values(scene), **modal_values(scene), **sph_values(scene), **DEFAULT_SHIP}
+    return {**motion_values(scene), **modal_values(scene), **sph_values(scene), **default_ship(scene.omega_r)}
+
+
+def default_ship(omega_n: float) -> dict:
+    """ShipRoll's start values (no built-in scene has a ship yet, issue 12): a
+    model ship of 1 kg m^2 with natural roll frequency omega_n [rad/s] (the
+    default scene's first sloshing frequency), 5% of critical damping, and a
+    wave moment of 0.05 N m at omega_n."""
+    return {"roll_inertia": 1.0, "roll_damping": 2 * 0.05 * omega_n, "roll_stiffness": omega_n**2,
+            "liquid_inertia": 0.0, "wave_amplitude": 0.05, "wave_omega": omega_n, "wave_phase": 0.0}
 
 
 def default_experiment():

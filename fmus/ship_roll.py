@@ -16,6 +16,7 @@ import math
 
 from fmus import adapter
 from fmus.parameters import KINEMATICS, SHIP_PARAMETERS
+from motion.ramp import ramp
 
 
 class ShipRollModel:
@@ -40,23 +41,20 @@ class ShipRollModel:
 
     def _build(self):
         """The ship of the parameters (their errors: adapter.initialize)."""
-        from scene import ship_from_dict
+        from scene import motion_from_dict, ship_from_dict
 
         p = adapter.parameter_values(self, SHIP_PARAMETERS)
         self._ship = ship_from_dict({
             "roll_inertia": p["roll_inertia"], "roll_damping": p["roll_damping"],
             "roll_stiffness": p["roll_stiffness"], "liquid_inertia": p["liquid_inertia"], "roll_axis": [0.0, 0.0],
             "wave_moment": {"amplitude": p["wave_amplitude"], "omega": p["wave_omega"], "phase": p["wave_phase"]}})
-        if not (p["ramp_start"] >= 0.0 and p["ramp_duration"] >= 0.0):
-            from scene import SceneError
-            raise SceneError("motion.ramp.duration", "ramp start and duration must be >= 0 s")
+        motion_from_dict({"ramp": {"start": p["ramp_start"], "duration": p["ramp_duration"]}},  # the ramp's checks
+                         omega_r=float("nan"), default_axis=(0.0, 0.0))
         self._t = self._start
         self._publish()
 
     def _acceleration(self, t, phi, rate):
         """phi'' [rad/s^2] of the equation of motion (module docstring), M_tank held."""
-        from motion.ramp import ramp
-
         s, w = self._ship, self._ship.wave_moment
         r = ramp(t, self.ramp_start, self.ramp_duration)[0]
         wave = r * w.amplitude * math.sin(w.omega * t + w.phase)

@@ -47,6 +47,14 @@ def fluid_from_dict(d, tank: Tank) -> Fluid:
     return fluid
 
 
+def _point(value, field) -> tuple:
+    """(x0, y0) [m] of a TOML list of two finite numbers, or a SceneError naming field."""
+    if (not isinstance(value, list) or len(value) != 2 or not all(
+            isinstance(a, (int, float)) and not isinstance(a, bool) and math.isfinite(a) for a in value)):
+        raise SceneError(field, f"must be [x0, y0], two finite numbers in m, got {value!r}")
+    return float(value[0]), float(value[1])
+
+
 def motion_from_dict(d, omega_r: float, default_axis) -> MotionSpec:
     """[motion]: harmonics (omega or omega_ratio x omega_r), roll axis, ramp, or a table."""
     m = d if isinstance(d, Section) else Section(d, "motion")
@@ -55,11 +63,7 @@ def motion_from_dict(d, omega_r: float, default_axis) -> MotionSpec:
     roll = _dof(roll_sec, omega_r, roll=True)
     axis = tuple(float(a) for a in default_axis)
     if roll_sec is not None:
-        ax = roll_sec.get("axis", list(axis))
-        if (not isinstance(ax, list) or len(ax) != 2
-                or not all(isinstance(a, (int, float)) and not isinstance(a, bool) and math.isfinite(a) for a in ax)):
-            raise SceneError("motion.roll.axis", f"must be [x0, y0], two finite numbers in m, got {ax!r}")
-        axis = (float(ax[0]), float(ax[1]))
+        axis = _point(roll_sec.get("axis", list(axis)), "motion.roll.axis")
     for sec in (sway_sec, heave_sec, roll_sec):
         if sec is not None:
             sec.finish()
@@ -85,16 +89,13 @@ def ship_from_dict(d) -> ShipSpec:
     damping = s.num("roll_damping", lo=0.0, lo_open=False, rng="in [0, inf) N m s/rad")
     stiffness = s.num("roll_stiffness", lo=0.0, rng="in (0, inf) N m/rad")
     liquid = s.num("liquid_inertia", 0.0, lo=0.0, lo_open=False, rng="in [0, inf) kg m^2")
-    ax = s.get("roll_axis")
-    if (not isinstance(ax, list) or len(ax) != 2
-            or not all(isinstance(a, (int, float)) and not isinstance(a, bool) and math.isfinite(a) for a in ax)):
-        raise SceneError("ship.roll_axis", f"must be [x0, y0], two finite numbers in m, got {ax!r}")
+    axis = _point(s.get("roll_axis"), "ship.roll_axis")
     ws = s.sub("wave_moment", required=True)
     wave = _dof(ws, math.sqrt(stiffness / inertia), unit="N m",
                 reference="the ship's natural roll frequency sqrt(roll_stiffness/roll_inertia)")
     ws.finish()
     s.finish()
-    return ShipSpec(inertia, damping, stiffness, (float(ax[0]), float(ax[1])), wave, liquid)
+    return ShipSpec(inertia, damping, stiffness, axis, wave, liquid)
 
 
 def modal_from_dict(d) -> ModalSpec:

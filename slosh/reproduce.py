@@ -161,9 +161,11 @@ def bore_table(t, eta, period, depth):
     return rows
 
 
-def _snap_times(scene, settings, n_panels=4):
+def _snap_times(scene, periods_before, n_panels=4):
+    """n_panels instants of the sway period that starts periods_before periods
+    after the ramp, and the end of that period [s]."""
     T = 2 * math.pi / scene.motion.sway.omega
-    t0 = scene.motion.ramp_duration + settings.snapshot_periods * T
+    t0 = scene.motion.ramp_duration + periods_before * T
     return [t0 + i * T / n_panels for i in range(n_panels)], t0 + T
 
 
@@ -277,11 +279,7 @@ def _snapshot_case(name, ratio, fig, settings, out, times, periods=None, probes=
     t0 = time.perf_counter()
     scene = _scene(name, settings, [f"motion.sway.omega_ratio={ratio}"])
     T = 2 * math.pi / scene.motion.sway.omega
-    if periods is None:
-        snap, t_end = _snap_times(scene, settings)
-    else:
-        t_end = scene.motion.ramp_duration + periods * T
-        snap = [t_end - T + i * T / 4 for i in range(4)]
+    snap, t_end = _snap_times(scene, settings.snapshot_periods if periods is None else periods - 1)
     run = lockstep(scene, t_end, snap, probes=probes, record_dt=min(0.02, T / 200))
     run["t_end"], run["period"] = t_end, T
     path = figures.snapshots(

@@ -7,6 +7,7 @@ linked into one folder, run in isolated mode."""
 
 import ast
 import json
+import os
 import subprocess
 import sys
 import zipfile
@@ -130,7 +131,7 @@ def test_the_bundled_code_wins_over_the_installed_slosh(fmus, tmp_path):
             dst.writestr(item, data)
     env = {"SLOSH_FMU_CODE_DIR": str(tmp_path / "code")}  # a fresh cache: the tampered copy is used
     r = subprocess.run([sys.executable, "-c", TAMPERED, str(tampered)], capture_output=True, text=True,
-                       timeout=300, env={**__import__("os").environ, **env})
+                       timeout=300, env={**os.environ, **env})
     assert r.returncode == 0, r.stderr[-2000:]
     sway, installed_ramp, same_module, bundled = r.stdout.split(maxsplit=3)
     import math

@@ -12,7 +12,7 @@ import math
 import numpy as np
 import pytest
 
-from fmus.parameters import DEFAULT_SHIP
+from fmus.parameters import default_values
 from scene import SceneError, ship_from_dict
 
 SHIP = {"roll_inertia": 2.0, "roll_damping": 0.4, "roll_stiffness": 8.0, "roll_axis": [0.5875, 0.0],
@@ -53,7 +53,8 @@ def test_the_ship_alone_rolls_as_a_damped_oscillator(ship_fmu, ratio):
     from fmpy.validation import validate_fmu
 
     assert validate_fmu(str(ship_fmu)) == []
-    I, b, c, A = DEFAULT_SHIP["roll_inertia"], DEFAULT_SHIP["roll_damping"], DEFAULT_SHIP["roll_stiffness"], 0.05
+    p = default_values()
+    I, b, c, A = p["roll_inertia"], p["roll_damping"], p["roll_stiffness"], 0.05
     w = ratio * math.sqrt(c / I)
     res = simulate_fmu(str(ship_fmu), stop_time=160.0, output_interval=0.01,
                        start_values={"wave_omega": w, "wave_amplitude": A, "ramp_duration": 0.0})
