@@ -34,6 +34,8 @@ SOLVER_OUTPUT_DESCRIPTIONS = {
     "force_x": "liquid force on the tank along tank x [N]",
     "force_y": "liquid force on the tank along tank y [N]",
     "moment": "liquid moment on the tank about the roll axis, counter-clockwise [N m]",
+    "ship_moment": "moment + I_l roll_acc [N m]: the moment less the frozen liquid's inertial part -I_l roll_acc "
+                   "(I_l = rho D int r^2 about the roll axis), for a ShipRoll whose liquid_inertia is I_l",
 }
 
 
@@ -112,6 +114,20 @@ def publish_elevations(slave, values) -> None:
         setattr(slave, name, float(value))
     if slave.API.ARRAYS:
         slave.eta_profile = np.asarray(values[len(PROBE_OUTPUTS):], dtype=float)
+
+
+def publish_loads(slave, loads) -> None:
+    """(force_x, force_y, moment) [N, N, N m] of a solver to its outputs, and
+    ship_moment = moment + I_l roll_acc with I_l = motion.still_liquid's
+    liquid_roll_inertia of the tank parameters (issue 12, item 3: a ship that
+    carries I_l itself takes this moment; the frozen liquid's inertial part
+    then never crosses the communication step)."""
+    from motion.still_liquid import liquid_roll_inertia
+
+    slave.force_x, slave.force_y, slave.moment = (float(v) for v in loads)
+    inertia = liquid_roll_inertia(slave.tank_length, slave.tank_breadth, slave.fluid_depth, slave.fluid_density,
+                                  (slave.roll_axis_x, slave.roll_axis_y))
+    slave.ship_moment = slave.moment + inertia * slave.roll_acc
 
 
 def parameter_values(slave, specs) -> dict:

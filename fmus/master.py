@@ -1,12 +1,29 @@
 """Co-simulation master: instantiates the FMUs a scene asks for and steps them
 on drift-free communication points t_k = t0 + k dt.
 
-Coupling (run.coupling) of the one-way motion -> solver connection:
-- "gauss-seidel" (default): TankMotion steps t_k -> t_k+1 first, and the
-  solvers step t_k -> t_k+1 holding the motion outputs at t_k+1;
+Connections (`connections`): the nine kinematics from TankMotion to each
+solver; with [ship], roll, roll_rate and roll_acc from ShipRoll instead, and
+the solver's moment back to ShipRoll's tank_moment (two-way). Coupling
+(run.coupling), the FMUs stepping in the order of `instances` (TankMotion,
+ShipRoll, solvers):
+- "gauss-seidel" (default): each FMU steps t_k -> t_k+1 with its inputs read
+  just before, so the solvers hold the kinematics at t_k+1 and the ship the
+  tank's moment at t_k;
 - "jacobi": every FMU steps t_k -> t_k+1 from the outputs at t_k (what
-  libcosim's fixed-step algorithm does); the solvers hold the motion at t_k.
+  libcosim's fixed-step algorithm does).
 Both are first order in dt; they differ by the sign of the half-step shift.
+
+The liquid's inertia and the exchange (ship.coupling, issue 12 item 3): a
+moment held over a step lags the roll acceleration that caused it, and the
+liquid's inertial reaction -I_eff roll_acc then amplifies by -I_eff/I per
+step, unstable once the liquid's inertia exceeds the ship's (the added-mass
+instability of partitioned coupling, measured in docs/ship.md). With
+"split" (default) ShipRoll carries the frozen liquid's inertia I_l
+(motion.still_liquid) and takes the solver's ship_moment = moment + I_l
+roll_acc: what crosses the step is (I_l - I_eff) roll_acc, and
+0 <= I_eff <= I_l (Kelvin: a potential flow has less kinetic energy than the
+rigid motion with the same walls) bounds the factor (I_l - I_eff)/(I + I_l)
+below 1 for every I > 0. "whole" sends the whole moment to a ship without I_l.
 
 Every output is recorded at each t_k and written to signals.csv as it goes.
 Every run.checkpoint_interval seconds, and when asked to stop (SIGINT or
@@ -36,7 +53,7 @@ from pathlib import Path
 import numpy as np
 
 from fmus.archive import flatten, pack, unpack, write_atomic
-from fmus.parameters import KINEMATICS, modal_values, motion_values, sph_values
+from fmus.parameters import KINEMATICS, modal_values, motion_values, ship_values, sph_values
 from fmus.progress import Progress
 from fmus.slave import FmuStepRefused, open_slave
 
@@ -44,14 +61,41 @@ from fmus.slave import FmuStepRefused, open_slave
 SOLVER_FMUS = {"modal": ("ModalSloshing", lambda scene, snapshot_dir: modal_values(scene)),
                "sph": ("SPHSloshing", sph_values)}
 CHECKPOINT = "checkpoint.npz"
+ROLL = ("roll", "roll_rate", "roll_acc")
+SHIP_RECORDED = ROLL + ("tank_moment",)  # what signals.csv keeps of ShipRoll
 
 
 def instances(scene, snapshot_dir="") -> list:
-    """(instance name, FMU name, parameter values) of every FMU a scene runs:
-    the motion first, then its solvers in order."""
+    """(instance name, FMU name, parameter values) of every FMU a scene runs,
+    in the order they step: TankMotion ("motion": unless a ship computes the
+    roll and nothing is prescribed), ShipRoll ("ship", with [ship]), then the
+    solvers."""
     check_solvers_available(scene.run.solvers)
-    return [("motion", "TankMotion", motion_values(scene))] + [
-        (s, SOLVER_FMUS[s][0], SOLVER_FMUS[s][1](scene, snapshot_dir)) for s in scene.run.solvers]
+    m = scene.motion
+    units = []
+    if scene.ship is None or m.sway is not None or m.heave is not None:
+        units.append(("motion", "TankMotion", motion_values(scene)))
+    if scene.ship is not None:
+        units.append(("ship", "ShipRoll", ship_values(scene)))
+    return units + [(s, SOLVER_FMUS[s][0], SOLVER_FMUS[s][1](scene, snapshot_dir)) for s in scene.run.solvers]
+
+
+def connections(scene) -> list:
+    """(from instance, output, to instance, input) of the scene's co-simulation:
+    the nine kinematics to every solver (roll, roll_rate, roll_acc from the
+    ship when there is one, the rest from TankMotion when it runs), and the
+    solver's ship_moment (ship.coupling "split") or moment ("whole") to the
+    ship's tank_moment."""
+    names = {name for name, _, _ in instances(scene)}
+    out = []
+    for solver in scene.run.solvers:
+        for var in KINEMATICS:
+            src = "ship" if scene.ship is not None and var in ROLL else "motion"
+            if src in names:
+                out.append((src, var, solver, var))
+        if scene.ship is not None:
+            out.append((solver, "ship_moment" if scene.ship.coupling == "split" else "moment", "ship", "tank_moment"))
+    return out
 
 
 @dataclass
@@ -168,13 +212,17 @@ def cosimulate(scene, fmu_paths: dict, signals_csv=None, t_end=None, progress=No
         raise ResumeError("resuming needs the folder of the interrupted run (signals_csv)")
     k_start, blobs, flags = read_checkpoint(ckpt, scene) if resume else (0, None, [])
     slaves = [(name, open_slave(fmu_paths[fmu], name), values) for name, fmu, values in instances(scene, snapshot_dir)]
-    motion = slaves[0][1]
-    columns = ["time"] + [f"{name}.{v}" for name, sl, _ in slaves for v in sl.outputs]
+    by_name = {name: sl for name, sl, _ in slaves}
+    solvers = {name: by_name[name] for name in scene.run.solvers}
+    recorded = {name: (SHIP_RECORDED if name == "ship" else sl.outputs) for name, sl, _ in slaves}
+    columns = ["time"] + [f"{name}.{v}" for name, sl, _ in slaves for v in recorded[name]]
+    links = {}  # instance -> [(source instance, output, input)]
+    for src, var, dst, inp in connections(scene):
+        links.setdefault(dst, []).append((src, var, inp))
     result = RunResult(columns, flags=flags)
     out = None
     progress = progress or Progress(t_end)
-    guard = Validity(result, {name: sl for name, sl, _ in slaves[1:]}, ACTIONS[scene.run.on_invalid],
-                     notify or progress.note)
+    guard = Validity(result, solvers, ACTIONS[scene.run.on_invalid], notify or progress.note)
     try:
         for name, sl, params in slaves:
             sl.initialize(t0, t_end, params)
@@ -189,10 +237,20 @@ def cosimulate(scene, fmu_paths: dict, signals_csv=None, t_end=None, progress=No
         writer = csv.writer(out) if out else None
         next_ckpt = (np.floor((t0 + k_start * dt) / interval + 1e-9) + 1) * interval if interval > 0 else np.inf
 
-        def feed_solvers():
-            kin = dict(zip(KINEMATICS, motion.get(KINEMATICS)))
-            for sl in guard.running().values():
-                sl.set(kin)
+        def inputs_of(name) -> dict:
+            """The current outputs of name's sources, by input name."""
+            return {inp: by_name[src].get([var])[0] for src, var, inp in links.get(name, ())}
+
+        def feed(names):
+            values = {name: inputs_of(name) for name in names}  # all read first: Jacobi
+            for name in names:
+                if values[name]:
+                    by_name[name].set(values[name])
+
+        def stepped() -> list:
+            """Instances stepped this communication step, in order (stopped solvers left out)."""
+            running = guard.running()
+            return [name for name, _, _ in slaves if name not in solvers or name in running]
 
         for k in range(k_start, n_steps + 1):
             t = t0 + k * dt
@@ -206,11 +264,10 @@ def cosimulate(scene, fmu_paths: dict, signals_csv=None, t_end=None, progress=No
                 result.completed = False
                 result.message = f"interrupted at t = {t:.6g} s; continue with --resume"
                 break
-            if coupling == "jacobi" or k == 0:
-                feed_solvers()
-            row = [t] + motion.get(motion.outputs)
-            for name, sl, _ in slaves[1:]:
-                row += guard.outputs(name, t)
+            feed(stepped())  # Jacobi's inputs; under Gauss-Seidel the ship's (the solvers' are set again below)
+            row = [t]
+            for name, sl, _ in slaves:
+                row += guard.outputs(name, t) if name in solvers else sl.get(list(recorded[name]))
             result.rows.append(row)
             if writer:
                 writer.writerow([repr(x) for x in row])
@@ -223,11 +280,13 @@ def cosimulate(scene, fmu_paths: dict, signals_csv=None, t_end=None, progress=No
                 result.message = f"every solver stopped ({'; '.join(f.line() for f in result.flags)})"
                 break
             h = min(dt, t_end - t) if k == n_steps - 1 else dt
-            motion.step(t, h)
-            if coupling == "gauss-seidel":
-                feed_solvers()
-            for name in guard.running():
-                guard.step(name, t, h)
+            for name in stepped():
+                if coupling == "gauss-seidel":
+                    feed([name])
+                if name in solvers:
+                    guard.step(name, t, h)
+                else:
+                    by_name[name].step(t, h)
             progress.update(t + h)
         if result.completed and ckpt is not None and ckpt.exists():
             ckpt.unlink()

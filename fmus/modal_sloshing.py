@@ -44,8 +44,7 @@ class ModalSloshingModel:
     def _publish(self):
         s = self._solver
         adapter.publish_elevations(self, s.elevation(self._x))
-        for name, value in zip(LOAD_OUTPUTS, s.loads()):
-            setattr(self, name, float(value))
+        adapter.publish_loads(self, s.loads())
         v = s.validity()
         self.valid = v.ok
         if not v.ok and not self._warned:

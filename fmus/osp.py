@@ -1,13 +1,14 @@
 """OSP system structure (OspSystemStructure.xml, Open Simulation Platform) of a
 scene: the FMUs it needs, their parameters as initial values and the nine
-kinematics connected from TankMotion to each solver, so that libcosim (or any
+kinematics connected from TankMotion (and ShipRoll) to each solver and the
+solver's moment back to ShipRoll (fmus.master.connections), so that libcosim (or any
 OSP host) runs the same co-simulation as `slosh run --coupling jacobi`."""
 
 from xml.dom import minidom
 from xml.etree import ElementTree as ET
 
-from fmus.master import instances
-from fmus.parameters import KINEMATICS, fmi_type
+from fmus.master import connections, instances
+from fmus.parameters import fmi_type
 
 NAMESPACE = "http://opensimulationplatform.com/MSMI/OSPSystemStructure"
 
@@ -33,13 +34,12 @@ def system_structure(scene, fmu_dir: str = "fmus") -> str:
         sim = ET.SubElement(sims, "Simulator", name=name, source=f"{fmu_dir}/{fmu}.fmu", stepSize=step)
         _initial_values(sim, values)
     conns = ET.SubElement(root, "Connections")
-    for name, _, _ in units[1:]:
-        for var in KINEMATICS:
-            c = ET.SubElement(conns, "VariableConnection")
-            ET.SubElement(c, "Variable", simulator="motion", name=var)
-            ET.SubElement(c, "Variable", simulator=name, name=var)
+    for src, var, dst, inp in connections(scene):
+        c = ET.SubElement(conns, "VariableConnection")
+        ET.SubElement(c, "Variable", simulator=src, name=var)
+        ET.SubElement(c, "Variable", simulator=dst, name=inp)
     text = minidom.parseString(ET.tostring(root, encoding="unicode")).toprettyxml(indent="  ")
-    header = (f"<!-- scene {scene.name}, solvers {', '.join(scene.run.solvers)}: written by `slosh osp`;"
+    header = (f"<!-- scene {scene.name}, solvers {', '.join(scene.run.solvers) or 'none'}: written by `slosh osp`;"
               " regenerate rather than edit -->")
     declaration, body = text.split("\n", 1)
     return f"{declaration}\n{header}\n{body}"

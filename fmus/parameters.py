@@ -12,7 +12,7 @@ KINEMATICS = (
     "roll", "roll_rate", "roll_acc",
 )
 PROBE_OUTPUTS = {"eta_095": 0.95, "eta_099": 0.99, "eta_100": 1.0}
-LOAD_OUTPUTS = ("force_x", "force_y", "moment")
+LOAD_OUTPUTS = ("force_x", "force_y", "moment", "ship_moment")  # ship_moment: fmus.adapter.publish_loads
 
 # (FMU parameter, scene field, type, unit, description); start values: default_values()
 MOTION_PARAMETERS = tuple(
@@ -75,7 +75,7 @@ DEFAULT_SCENE = "lr1"  # the FMUs' start values and default experiment: `slosh r
 PROFILE_X = tuple(k / 100 for k in range(101))  # x/L of the free-surface profile output (FMI 3.0)
 UNITS = {"tank_moment": "N.m", "eta_profile": "m", "sway": "m", "sway_vel": "m/s", "sway_acc": "m/s2", "heave": "m", "heave_vel": "m/s",
          "heave_acc": "m/s2", "roll": "rad", "roll_rate": "rad/s", "roll_acc": "rad/s2",
-         "eta_095": "m", "eta_099": "m", "eta_100": "m", "force_x": "N", "force_y": "N", "moment": "N.m",
+         "eta_095": "m", "eta_099": "m", "eta_100": "m", "force_x": "N", "force_y": "N", "moment": "N.m", "ship_moment": "N.m",
          "time_step": "s", "time_step_min": "s", "rho_min": "kg/m3", "rho_max": "kg/m3", "kinetic_energy": "J"}
 DIAGNOSTIC_OUTPUTS = ("particles", "time_step", "time_step_min", "rho_min", "rho_max", "kinetic_energy", "mach",
                       "steps", "wall_reflections")
@@ -123,7 +123,7 @@ def sph_values(scene: Scene, snapshot_dir="") -> dict:
             "resolution": sp.resolution, "sph_viscosity": sp.viscosity, "eps_over_dx": sp.eps_over_dx,
             "cfl": sp.cfl, "sound_speed": sp.sound_speed, "gravity_bound": scene.gravity_bound(),
             "walls": sp.walls, "shifting": int(sp.shifting),
-            "with_roll": int(scene.motion_config().has_roll),
+            "with_roll": int(scene.rolls),
             "block_width": sp.block[0] if sp.block else 0.0, "block_height": sp.block[1] if sp.block else 0.0,
             "snapshot_interval": sp.snapshot_interval, "settle": sp.settle, "snapshot_dir": str(snapshot_dir)}
 
@@ -142,6 +142,21 @@ def motion_section(p) -> dict:
     if "roll" in d:
         d["roll"]["axis"] = [p["roll_axis_x"], p["roll_axis_y"]]
     return d
+
+
+def ship_values(scene: Scene) -> dict:
+    """ShipRoll's parameters of a scene with [ship]: with ship.coupling =
+    "split" the frozen liquid's roll inertia I_l (motion.still_liquid) is on
+    the ship side, and the solvers' `ship_moment` (moment + I_l roll_acc) is
+    its tank_moment; with "whole" I_l = 0 and tank_moment is the `moment`."""
+    from motion.still_liquid import liquid_roll_inertia
+
+    s, m, w = scene.ship, scene.motion, scene.ship.wave_moment
+    split = s.coupling == "split" and bool(scene.run.solvers)
+    return {"roll_inertia": s.roll_inertia, "roll_damping": s.roll_damping, "roll_stiffness": s.roll_stiffness,
+            "liquid_inertia": liquid_roll_inertia(**scene.liquid) if split else 0.0,
+            "wave_amplitude": w.amplitude, "wave_omega": w.omega, "wave_phase": w.phase,
+            "ramp_start": m.ramp_start, "ramp_duration": m.ramp_duration}
 
 
 def default_values() -> dict:

@@ -6,15 +6,14 @@ from pathlib import Path
 
 from fmus.build import build_fmus
 from fmus.compare import compare_run
-from fmus.master import SOLVER_FMUS, check_solvers_available, cosimulate
+from fmus.master import check_solvers_available, cosimulate, instances
 
 
 def run_scene(scene, out_dir, t_end=None, resume=False, should_stop=None) -> dict:
     check_solvers_available(scene.run.solvers)
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    fmus = build_fmus(out / "fmus", ["TankMotion"] + [SOLVER_FMUS[s][0] for s in scene.run.solvers],
-                      fmi=scene.run.fmi)
+    fmus = build_fmus(out / "fmus", sorted({fmu for _, fmu, _ in instances(scene)}), fmi=scene.run.fmi)
     snapshots = out / "snapshots" if scene.sph.snapshot_interval > 0 else ""
     if snapshots and not resume:
         for old in Path(snapshots).glob("sph_*.vtk"):  # a fresh run does not mix with a previous one's

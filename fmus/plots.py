@@ -49,14 +49,16 @@ def plot_run(scene, result, out_dir) -> list:
     who = f"{scene.name} ({', '.join(solvers) or 'motion only'})"
     probes = [(f"eta/h [-], {label}", [(s, valid(s, p) / h) for s in solvers])
               for p, label in PROBE_LABELS.items()]
-    motion = [(f"{q} [{unit}]", [("", result.signal(f"motion.{q}"))])
-              for q, unit in (("sway", "m"), ("heave", "m"), ("roll", "rad"))]
+    motion = [(f"{q} [{unit}]", [(who_, result.signal(f"{who_}.{q}"))
+                                 for who_ in ("motion", "ship") if f"{who_}.{q}" in result.columns])
+              for q, unit in (("sway", "m"), ("heave", "m"), ("roll", "rad"), ("tank_moment", "N m"))]
+    motion = [panel for panel in motion if panel[1]]  # the ship computes the roll: roll and tank_moment from it
     loads = [(f"{q} [{unit}]", [(s, valid(s, q)) for s in solvers])
              for q, unit in (("force_x", "N"), ("force_y", "N"), ("moment", "N m"))]
     return [
         _panels(t, probes, f"{who}: free-surface elevation at the probes (h = {h:g} m)",
                 out_dir / "probes.png", marks),
-        _panels(t, motion, f"{who}: tank motion", out_dir / "motion.png"),
+        _panels(t, motion, f"{who}: tank motion" + (" (ship roll)" if scene.ship else ""), out_dir / "motion.png"),
         _panels(t, loads, f"{who}: liquid loads on the tank (tank axes)", out_dir / "loads.png", marks),
     ]
 
@@ -104,10 +106,17 @@ def legend_rao(ax, kinds) -> None:
 
 
 def plot_rao(scene, rows, out_path, solver="modal") -> Path:
+    """eta_100_max/h against omega/omega_r; with [ship], roll_max against the
+    wave-moment frequency over sqrt(c/I)."""
     fig, ax = plt.subplots(figsize=(10, 5))
-    kinds = draw_rao(ax, rows, "eta_100_max", scene.fluid.depth, solver)
-    ax.set_xlabel("omega/omega_r [-]")
-    ax.set_ylabel("max eta/h [-] at x/L = 1 (last window)")
+    if scene.ship is None:
+        kinds = draw_rao(ax, rows, "eta_100_max", scene.fluid.depth, solver)
+        ax.set_xlabel("omega/omega_r [-]")
+        ax.set_ylabel("max eta/h [-] at x/L = 1 (last window)")
+    else:
+        kinds = draw_rao(ax, rows, "roll_max", 1.0, "ship alone" if solver == "none" else f"ship + {solver} tank")
+        ax.set_xlabel("omega/sqrt(c/I) [-] (wave moment)")
+        ax.set_ylabel("roll amplitude [rad] (last window)")
     ax.set_title(f"{scene.name}: response amplitude operator ({solver})")
     ax.grid(alpha=0.3)
     legend_rao(ax, kinds)

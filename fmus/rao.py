@@ -37,6 +37,7 @@ from scene.solvers import modal_config, sph_config
 
 COLUMNS = ("omega_ratio", "direction", "eta_095_max", "eta_099_max", "eta_100_max", "eta_100_min", "valid",
            "periods", "steady")
+SHIP_COLUMNS = COLUMNS + ("roll_max",)  # a scene with [ship]: steady roll amplitude [rad], (max - min)/2
 PROBES = (0.95, 0.99, 1.0)
 SOLVERS = ("modal", "sph")
 
@@ -135,14 +136,18 @@ def compute_point(spec: PointSpec, previous=None, should_stop=None):
     should_stop() is polled after every period: when true, the point is
     abandoned (_Stopped)."""
     scene = spec.scene
-    omega = spec.ratio * scene.omega_r
+    omega = spec.ratio * (scene.omega_r if scene.ship is None else scene.ship.natural_frequency)
     x = [p * scene.tank.length for p in PROBES]
     state0 = None if previous is None or spec.direction == "none" else previous[1]
     if spec.threads:
         import numba
 
         numba.set_num_threads(spec.threads)
-    if spec.solver == "modal":
+    if scene.ship is not None:
+        from fmus.ship_loop import ShipPeriods
+
+        stepper, fatal = ShipPeriods(scene, omega, x, state0), 1
+    elif spec.solver == "modal":
         from modal_core.observe import NOT_FINITE
         from modal_core.sweep import ModalPeriods
 
@@ -160,29 +165,38 @@ def compute_point(spec: PointSpec, previous=None, should_stop=None):
         if code == fatal:
             break
         extremes.append(ext)
-        history.append((ext[2, 0], ext[2, 1]))
+        history.append((ext[-1, 0], ext[-1, 1]))  # eta at x/L = 1, or the ship's roll
         if code != 0:  # left the solver's range: the point ends there (valid = 0)
             break
         if steady(history, spec.window, spec.tol):
             is_steady = True
             break
-    last = np.array(extremes[-spec.window:]) if extremes else np.full((1, len(PROBES), 2), np.nan)
+    rows_ext = len(PROBES) + (scene.ship is not None)
+    last = np.array(extremes[-spec.window:]) if extremes else np.full((1, rows_ext, 2), np.nan)
+    if last.shape[1] < len(PROBES):  # the ship alone: no free surface
+        last = np.concatenate([np.full((last.shape[0], len(PROBES), 2), np.nan), last], axis=1)
     row = {"omega_ratio": float(spec.ratio), "direction": spec.direction,
            "eta_095_max": float(last[:, 0, 0].max()), "eta_099_max": float(last[:, 1, 0].max()),
            "eta_100_max": float(last[:, 2, 0].max()), "eta_100_min": float(last[:, 2, 1].min()),
            "valid": int(worst == 0), "periods": len(history), "steady": int(is_steady)}
+    if scene.ship is not None:
+        row["roll_max"] = float(0.5 * (last[:, -1, 0].max() - last[:, -1, 1].min()))
     return row, (None if worst == fatal else stepper.state())
 
 
+def _real(k) -> bool:
+    return k.startswith("eta") or k == "roll_max"
+
+
 def _format(row) -> dict:
-    return {k: (f"{v:.6g}" if k == "omega_ratio" else repr(float(v)) if k.startswith("eta") else v)
+    return {k: (f"{v:.6g}" if k == "omega_ratio" else repr(float(v)) if _real(k) else v)
             for k, v in row.items()}
 
 
-def _parse(raw) -> dict:
-    row = {k: raw[k] for k in COLUMNS}
-    for k in COLUMNS:
-        if k.startswith("eta") or k == "omega_ratio":
+def _parse(raw, columns) -> dict:
+    row = {k: raw[k] for k in columns}
+    for k in columns:
+        if _real(k) or k == "omega_ratio":
             row[k] = float(row[k])
         elif k != "direction":
             row[k] = int(row[k])
@@ -198,8 +212,8 @@ class SweepFolder:
     computed with) of one sweep: finished points survive a kill, and are
     never mixed with points of another scene or other settings."""
 
-    def __init__(self, out_dir, identity: dict, force=False):
-        self.dir = Path(out_dir)
+    def __init__(self, out_dir, identity: dict, force=False, columns=COLUMNS):
+        self.dir, self.columns = Path(out_dir), columns
         self.csv, self.states, self.ident = self.dir / "rao.csv", self.dir / "states", self.dir / "sweep.json"
         old = json.loads(self.ident.read_text()) if self.ident.exists() else None
         if old is not None and old != identity or old is None and self.csv.exists():
@@ -220,7 +234,7 @@ class SweepFolder:
         with open(self.csv, newline="") as f:
             for raw in csv.DictReader(f):
                 try:
-                    row = _parse(raw)
+                    row = _parse(raw, self.columns)
                 except (KeyError, TypeError, ValueError):
                     continue
                 rows[(row["direction"], f"{row['omega_ratio']:.6g}")] = row
@@ -239,7 +253,7 @@ class SweepFolder:
             write_atomic(self._state_path(key), pack(state))
         new = not self.csv.exists() or self.csv.stat().st_size == 0
         with open(self.csv, "a", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=COLUMNS)
+            w = csv.DictWriter(f, fieldnames=self.columns)
             if new:
                 w.writeheader()
             w.writerow(_format(row))
@@ -249,15 +263,34 @@ class SweepFolder:
     def rewrite(self, rows) -> None:
         tmp = self.csv.with_suffix(".tmp")
         with open(tmp, "w", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=COLUMNS)
+            w = csv.DictWriter(f, fieldnames=self.columns)
             w.writeheader()
             for r in rows:
                 w.writerow(_format(r))
         os.replace(tmp, self.csv)
 
 
+def ship_sweep_scene(scene, solver: str):
+    """A scene with [ship] as its sweep runs it: the wave-moment frequency is
+    swept (ratios to the ship's sqrt(c/I)) with --solver as the tank ('none':
+    the ship alone). Prescribed sway or heave would force at a second,
+    unswept frequency: refused."""
+    if solver not in SOLVERS + ("none",):
+        raise ValueError(f"--solver must be one of {list(SOLVERS) + ['none']} with [ship], got {solver!r}")
+    if scene.motion.sway is not None or scene.motion.heave is not None:
+        raise ValueError("slosh rao on a scene with [ship] sweeps the wave moment; remove the prescribed "
+                         "[motion.sway] / [motion.heave] (they would force at their own frequency)")
+    from scene.parse import check_ship
+
+    solvers = () if solver == "none" else (solver,)
+    check_ship(scene.ship, scene.motion, solvers, scene.tank, scene.fluid)
+    return replace(scene, run=replace(scene.run, solvers=solvers))
+
+
 def _sph_config(scene, ratios):
     """SPH configuration at the highest frequency: its c0 bounds every point's gravity."""
+    if scene.ship is not None:
+        return None  # ShipPeriods builds it from the scene (its c0 from the ship's roll estimate)
     fast = replace(scene, motion=replace(scene.motion, sway=replace(
         scene.motion.sway, omega=float(max(ratios)) * scene.omega_r, omega_ratio=None)))
     return sph_config(fast)
@@ -285,15 +318,18 @@ def sweep(scene, ratios, direction="up", out_dir=".", n_periods=300, window=5, s
     raised (a rerun finishes the sweep). A folder that holds a sweep of
     another scene or other settings is refused (SweepMismatch) unless force,
     which starts over."""
-    if solver not in SOLVERS:
+    scene = ship_sweep_scene(scene, solver) if scene.ship is not None else scene
+    if solver not in SOLVERS and scene.ship is None:
         raise ValueError(f"--solver must be one of {list(SOLVERS)}, got {solver!r}")
-    if scene.motion.sway is None or scene.motion.table is not None:
-        raise ValueError("slosh rao sweeps the sway frequency: the scene needs [motion.sway]")
+    if scene.ship is None and (scene.motion.sway is None or scene.motion.table is not None):
+        raise ValueError("slosh rao sweeps the sway frequency: the scene needs [motion.sway] (or [ship])")
     check_settings(n_periods, window, tol, workers)
-    swept = ("name", "plots", "motion.sway.omega", "motion.sway.omega_ratio")  # fields that do not change a point
+    swept = ("name", "plots", "motion.sway.omega", "motion.sway.omega_ratio",  # fields that do not change a point
+             "ship.wave_moment.omega", "ship.wave_moment.omega_ratio")
     identity = {**{k: v for k, v in flatten(scene.to_dict()).items() if k not in swept and not k.startswith("run.")},
                 "--solver": solver, "--periods": n_periods, "--window": window, "--tol": tol}
-    folder = SweepFolder(out_dir, json.loads(json.dumps(identity, default=str)), force)
+    folder = SweepFolder(out_dir, json.loads(json.dumps(identity, default=str)), force,
+                         SHIP_COLUMNS if scene.ship is not None else COLUMNS)
     done = folder.finished()
     cores = os.cpu_count() or 1
     n_chains = len(ratios) if direction == "none" else 2 if direction == "both" else 1

@@ -1,22 +1,20 @@
-"""The ShipRoll FMU's model (issue 12, item 1): one-degree-of-freedom roll of
-a ship without its tank liquid,
+"""The ShipRoll FMU's model (issue 12): the ship roll of motion.ship_roll,
 
     (I + I_l) phi'' + b phi' + c phi = r(t) A sin(omega t + phase) + M_tank,
 
-with the wave moment ramped by r(t) of eq. III.10 (as TankMotion), M_tank the
-input `tank_moment` (counter-clockwise about the roll axis, DESIGN section 6,
-held over a communication step) and I_l the frozen liquid's inertia moved to
-the ship side (0 by default; then M_tank is the solvers' whole `moment`).
+with M_tank the input `tank_moment` (counter-clockwise about the roll axis,
+DESIGN section 6, held over a communication step) and I_l the parameter
+`liquid_inertia` (the frozen liquid's inertia moved to the ship side: then
+tank_moment takes the solvers' `ship_moment`; with 0 their whole `moment`).
 Outputs the nine kinematics of DESIGN section 2 (sway and heave zero), so
-that it replaces TankMotion where the roll is computed. Integrated with RK4
-in sub-steps of at most 1/200 of the shortest period (natural or forcing).
-The master does not connect it yet."""
+that it replaces TankMotion where the roll is computed (fmus.master
+connects roll, roll_rate and roll_acc)."""
 
 import math
 
 from fmus import adapter
 from fmus.parameters import KINEMATICS, SHIP_PARAMETERS
-from motion.ramp import ramp
+from motion.ship_roll import RollShip, RollState
 
 
 class ShipRollModel:
@@ -42,49 +40,36 @@ class ShipRollModel:
     def _build(self):
         """The ship of the parameters (their errors: adapter.initialize)."""
         from scene import motion_from_dict, ship_from_dict
+        from scene.fields import Section
 
         p = adapter.parameter_values(self, SHIP_PARAMETERS)
-        self._ship = ship_from_dict({
+        spec = ship_from_dict({
             "roll_inertia": p["roll_inertia"], "roll_damping": p["roll_damping"],
-            "roll_stiffness": p["roll_stiffness"], "liquid_inertia": p["liquid_inertia"], "roll_axis": [0.0, 0.0],
+            "roll_stiffness": p["roll_stiffness"], "roll_axis": [0.0, 0.0],
             "wave_moment": {"amplitude": p["wave_amplitude"], "omega": p["wave_omega"], "phase": p["wave_phase"]}})
+        liquid = Section({"liquid_inertia": p["liquid_inertia"]}, "ship").num(
+            "liquid_inertia", lo=0.0, lo_open=False, rng="in [0, inf) kg m^2")
         motion_from_dict({"ramp": {"start": p["ramp_start"], "duration": p["ramp_duration"]}},  # the ramp's checks
                          omega_r=float("nan"), default_axis=(0.0, 0.0))
+        w = spec.wave_moment
+        self._ship = RollShip(spec.roll_inertia, spec.roll_damping, spec.roll_stiffness, w.amplitude, w.omega,
+                              w.phase, p["ramp_start"], p["ramp_duration"], liquid)
         self._t = self._start
         self._publish()
 
-    def _acceleration(self, t, phi, rate):
-        """phi'' [rad/s^2] of the equation of motion (module docstring), M_tank held."""
-        s, w = self._ship, self._ship.wave_moment
-        r = ramp(t, self.ramp_start, self.ramp_duration)[0]
-        wave = r * w.amplitude * math.sin(w.omega * t + w.phase)
-        return (wave + self.tank_moment - s.roll_damping * rate - s.roll_stiffness * phi) / (
-            s.roll_inertia + s.liquid_inertia)
+    def _roll(self):
+        return RollState(self._ship, self._t, self._phi, self._rate)
 
     def _publish(self):
-        for name in KINEMATICS:
-            setattr(self, name, 0.0)
-        self.roll, self.roll_rate = self._phi, self._rate
-        self.roll_acc = self._acceleration(self._t, self._phi, self._rate)
+        for name, value in zip(KINEMATICS, self._roll().kinematics(self.tank_moment)):
+            setattr(self, name, float(value))
 
     def _step(self, t, dt):
-        """RK4 from t to t + dt in n equal sub-steps."""
-        s = self._ship
-        fastest = max(math.sqrt(s.roll_stiffness / (s.roll_inertia + s.liquid_inertia)), s.wave_moment.omega)
-        n = max(1, math.ceil(dt / (2 * math.pi / fastest / 200)))
-        h, phi, rate = dt / n, self._phi, self._rate
-        for i in range(n):
-            ti = t + i * h
-            k1p, k1v = rate, self._acceleration(ti, phi, rate)
-            k2p, k2v = rate + 0.5 * h * k1v, self._acceleration(ti + 0.5 * h, phi + 0.5 * h * k1p, rate + 0.5 * h * k1v)
-            k3p, k3v = rate + 0.5 * h * k2v, self._acceleration(ti + 0.5 * h, phi + 0.5 * h * k2p, rate + 0.5 * h * k2v)
-            k4p, k4v = rate + h * k3v, self._acceleration(ti + h, phi + h * k3p, rate + h * k3v)
-            phi += h / 6 * (k1p + 2 * k2p + 2 * k3p + k4p)
-            rate += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
-        if not (math.isfinite(phi) and math.isfinite(rate)):
+        roll = self._roll()
+        if not roll.advance(dt, self.tank_moment):
             adapter.log_error(self, f"the roll diverged in the step from t = {t:g} s")
             return False
-        self._t, self._phi, self._rate = t + dt, phi, rate
+        self._t, self._phi, self._rate = roll.t, roll.phi, roll.rate
         self._publish()
         return True
 

@@ -65,8 +65,7 @@ class SPHSloshingModel:
         from sph_core.config import MACH_MAX
 
         s = self._solver
-        for name, value in zip(LOAD_OUTPUTS, s.loads()):  # first: its stages serve the probes too
-            setattr(self, name, float(value))
+        adapter.publish_loads(self, s.loads())  # first: its stages serve the probes too
         adapter.publish_elevations(self, s.elevations())
         d = s.diagnostics()
         self.particles, self.time_step, self.steps = float(d["particles"]), d["dt"], float(d["steps"])

@@ -1,7 +1,8 @@
 """SSP 1.0 archive (System Structure and Parameterization, Modelica
 Association, 2019) of a scene, for C++ hosts such as the ecos command line:
 SystemStructure.ssd with one component per FMU (resources/<Name>.fmu), the
-nine kinematics connected from TankMotion to each solver, the solvers'
+nine kinematics connected from TankMotion (and ShipRoll) to each solver and
+the solver's moment back to ShipRoll (fmus.master.connections), the solvers'
 outputs as connectors, and each component's parameters as one inline
 parameter set named after the scene (ssd:ParameterBindings/ssd:ParameterValues);
 the default experiment runs 0 to run.t_end. The host runs the same
@@ -13,7 +14,7 @@ from pathlib import Path
 from xml.dom import minidom
 from xml.etree import ElementTree as ET
 
-from fmus.master import instances
+from fmus.master import connections, instances
 from fmus.parameters import KINEMATICS, LOAD_OUTPUTS, PROBE_OUTPUTS, fmi_type
 
 NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
@@ -58,15 +59,17 @@ def system_structure(scene, parameter_set: str = "") -> str:
         conns = ET.SubElement(comp, _q("ssd:Connectors"))
         if name == "motion":
             _connectors(conns, KINEMATICS, "output")
+        elif name == "ship":
+            _connectors(conns, ("tank_moment",), "input")
+            _connectors(conns, KINEMATICS, "output")
         else:
             _connectors(conns, KINEMATICS, "input")
             _connectors(conns, tuple(PROBE_OUTPUTS) + LOAD_OUTPUTS, "output")
         _parameter_set(comp, parameter_set or scene.name, values)
-    connections = ET.SubElement(system, _q("ssd:Connections"))
-    for name, _, _ in units[1:]:
-        for var in KINEMATICS:
-            ET.SubElement(connections, _q("ssd:Connection"), startElement="motion", startConnector=var,
-                          endElement=name, endConnector=var)
+    links = ET.SubElement(system, _q("ssd:Connections"))
+    for src, var, dst, inp in connections(scene):
+        ET.SubElement(links, _q("ssd:Connection"), startElement=src, startConnector=var,
+                      endElement=dst, endConnector=inp)
     ET.SubElement(root, _q("ssd:DefaultExperiment"), startTime="0.0", stopTime=repr(scene.run.t_end))
     return minidom.parseString(ET.tostring(root, encoding="unicode")).toprettyxml(indent="  ")
 

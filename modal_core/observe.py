@@ -12,6 +12,12 @@ d0 = h + eta(0), dL = h + eta(L), per unit breadth and times D:
   moment about r0 (counter-clockwise) = walls + bottom:
      -rho g' (dL^3/6 - y0 dL^2/2) + rho g' (d0^3/6 - y0 d0^2/2)
      -rho g' [sum_n H_n ((-1)^n - 1)/(n k)^2 + h L (L/2 - x0)]
+     - I_l roll_acc
+the last term the moment of the Euler body force roll_acc (ry, -rx) (DESIGN
+section 3) over the liquid as if frozen, I_l = rho D int int r^2
+(motion.still_liquid): the modal forcing is the body force at the axis, so
+the system leaves this rigid inertial part out; it is added to the loads so
+that `moment` is the whole liquid's, as SPH's is.
 For a quasi-static state these reduce to the weight and inertia of the liquid
 in tank axes (m F1, m F2), as the tests check.
 """
@@ -20,6 +26,8 @@ from dataclasses import dataclass
 
 import numba as nb
 import numpy as np
+
+from motion.still_liquid import liquid_roll_inertia
 
 VALID, NOT_FINITE, DRY_BED, TOO_STEEP = 0, 1, 2, 3
 _REASONS = {
@@ -84,8 +92,10 @@ def validity_code(y, h, k, length, steepness_limit, npts):
     return VALID, min_depth, max_slope
 
 
-def liquid_loads(H, F2, coefs):
-    """(force_x [N], force_y [N], moment [N m]) of the liquid on the tank, tank axes."""
+def liquid_loads(H, F2, coefs, roll_acc=0.0):
+    """(force_x [N], force_y [N], moment [N m]) of the liquid on the tank, tank
+    axes, under the effective gravity -F2 [m/s^2] and the roll acceleration
+    roll_acc [rad/s^2] (module docstring)."""
     cfg = coefs.config
     L, h, rho, D = cfg.length, cfg.depth, cfg.density, cfg.breadth
     x0, y0 = cfg.axis
@@ -97,4 +107,5 @@ def liquid_loads(H, F2, coefs):
     walls = -rho * g_eff * (dL**3 / 6.0 - y0 * dL**2 / 2.0) + rho * g_eff * (d0**3 / 6.0 - y0 * d0**2 / 2.0)
     bottom = -rho * g_eff * (float(np.sum(H * ((-1.0) ** coefs.n - 1.0) / coefs.mk**2))
                              + h * L * (L / 2.0 - x0))
-    return fx * D, fy * D, (walls + bottom) * D
+    inertial = liquid_roll_inertia(L, D, h, rho, (x0, y0)) * roll_acc
+    return fx * D, fy * D, (walls + bottom) * D - inertial

@@ -29,6 +29,7 @@ class ModalSolver:
         self._scratch = np.zeros((6, 2 * n))
         self._fw = sums_work(n, config.sums)
         self.F = (0.0, -config.g)
+        self.roll_acc = 0.0  # [rad/s^2] held with F (the loads' rigid inertial part)
 
     @property
     def H(self):
@@ -51,16 +52,18 @@ class ModalSolver:
                      c.inv_inertia, c.beta, self._scratch, self._fw)
         self.t = t + dt
         self.F = (F1, F2)
+        self.roll_acc = float(kin[8])
 
     def state(self) -> dict:
         """Everything advance() depends on or changes, as copies (for FMU state)."""
-        return {"y": self.y.copy(), "t": self.t, "F": np.array(self.F)}
+        return {"y": self.y.copy(), "t": self.t, "F": np.array(self.F), "roll_acc": self.roll_acc}
 
     def restore(self, state: dict) -> None:
         """Return to a state() taken earlier: later steps repeat bit for bit."""
         self.y[:] = state["y"]
         self.t = float(state["t"])
         self.F = (float(state["F"][0]), float(state["F"][1]))
+        self.roll_acc = float(state.get("roll_acc", 0.0))  # absent from checkpoints before issue 12
 
     def elevation(self, x) -> np.ndarray:
         """eta [m] at x [m]."""
@@ -68,8 +71,9 @@ class ModalSolver:
 
     def loads(self, kin=None):
         """(force_x, force_y, moment) for the forcing of kin (default: last held)."""
-        F2 = self.F[1] if kin is None else self.forcing(kin)[1]
-        return liquid_loads(self.H, F2, self.coefs)
+        if kin is None:
+            return liquid_loads(self.H, self.F[1], self.coefs, self.roll_acc)
+        return liquid_loads(self.H, self.forcing(kin)[1], self.coefs, float(kin[8]))
 
     def energy(self) -> float:
         """Linear (quadratic) energy of the liquid [J]: rho D int (g eta^2 + h u^2)/2 dx

@@ -10,13 +10,13 @@ only, the solvers' configuration classes.
 """
 
 from scene.fields import SceneError
-from scene.model import (BUILTIN, COUPLINGS, G, ON_INVALID, SOLVERS, SUMS, WALLS, Dof, Fluid, ModalSpec,
+from scene.model import (BUILTIN, COUPLINGS, G, ON_INVALID, SHIP_COUPLINGS, SOLVERS, SUMS, WALLS, Dof, Fluid, ModalSpec,
                          MotionSpec, RunSpec, Scene, ShipSpec, SphSpec, Tank, first_natural_frequency, motion_config,
                          read_motion_table)
 from scene.parse import (apply_override, fluid_from_dict, load_scene, modal_from_dict, motion_from_dict,
                          read_raw, scene_from_dict, ship_from_dict, sph_from_dict, tank_from_dict)
 
-__all__ = ["BUILTIN", "COUPLINGS", "G", "ON_INVALID", "SOLVERS", "SUMS", "WALLS", "Dof", "Fluid", "ModalSpec",
+__all__ = ["BUILTIN", "COUPLINGS", "G", "ON_INVALID", "SHIP_COUPLINGS", "SOLVERS", "SUMS", "WALLS", "Dof", "Fluid", "ModalSpec",
            "MotionSpec", "RunSpec", "Scene", "SceneError", "ShipSpec", "SphSpec", "Tank", "apply_override",
            "first_natural_frequency", "fluid_from_dict", "load_scene", "modal_from_dict", "motion_config",
            "motion_from_dict", "read_motion_table", "read_raw", "scene_from_dict", "ship_from_dict", "sph_from_dict",

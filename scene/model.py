@@ -17,7 +17,7 @@ COUPLINGS = ("gauss-seidel", "jacobi")
 FMI_VERSIONS = (2, 3)  # FMI 2.0 (pythonfmu) or 3.0 (pythonfmu3) FMUs
 ON_INVALID = ("stop", "mask", "continue")  # what the master does when a solver's `valid` goes false
 SUMS = ("auto", "direct", "fft")  # quadratic sums of the modal system (modal_core.rhs.sums_work)
-BUILTIN = ("lr1", "lr2", "general2d", "insean", "still")
+BUILTIN = ("lr1", "lr2", "general2d", "insean", "still", "antiroll")
 
 
 @dataclass(frozen=True)
@@ -53,16 +53,19 @@ class MotionSpec:
     table: Optional[str] = None
 
 
+SHIP_COUPLINGS = ("split", "whole")  # how the liquid's inertia crosses the ship-tank exchange (fmus/master.py)
+
+
 @dataclass(frozen=True)
 class ShipSpec:
-    """Roll of the ship without its tank liquid (issue 12; read by
-    scene.parse.ship_from_dict, not yet part of a scene file)."""
+    """[ship]: roll of the ship without its tank liquid (issue 12); the tank
+    rolls with it about roll_axis."""
     roll_inertia: float    # I [kg m^2], added inertia included
     roll_damping: float    # b [N m s/rad]
     roll_stiffness: float  # c [N m/rad]
     roll_axis: tuple       # (x0, y0) in the tank frame [m]
     wave_moment: Dof       # amplitude [N m], omega [rad/s], phase [rad]
-    liquid_inertia: float = 0.0  # frozen tank liquid's inertia about the axis moved to the ship side [kg m^2]
+    coupling: str = "split"  # "split": the frozen liquid's inertia on the ship side; "whole": all in the moment
 
     @property
     def natural_frequency(self) -> float:
@@ -115,6 +118,13 @@ class Scene:
     probes: tuple = (0.95, 0.99, 1.0)
     plots: bool = True
     base_dir: str = "."
+    ship: Optional[ShipSpec] = None  # [ship]: the roll is computed (ShipRoll), not prescribed
+
+    @property
+    def liquid(self) -> dict:
+        """Tank and filling as motion.still_liquid takes them (about the roll axis)."""
+        return {"length": self.tank.length, "breadth": self.tank.breadth, "depth": self.fluid.depth,
+                "density": self.fluid.density, "axis": self.motion.axis}
 
     @property
     def omega_r(self) -> float:
@@ -128,6 +138,24 @@ class Scene:
 
     def motion_config(self):
         return motion_config(self.motion, self.base_dir)
+
+    @property
+    def rolls(self) -> bool:
+        """Whether the tank rolls: a prescribed roll or a ship."""
+        return self.ship is not None or self.motion_config().has_roll
+
+    def ship_roll_estimate(self) -> float:
+        """Twice the steady roll amplitude [rad] of the ship with its liquid
+        frozen (no sloshing), A / |c - c_l - (I + I_l) w^2 + i b w|
+        (motion.still_liquid): a bound of the roll for the SPH sound speed,
+        with a factor 2 for the sloshing's share (the two peaks of a tuned
+        tank lie near the frozen ship's resonance and below it)."""
+        from motion.still_liquid import liquid_roll_inertia, liquid_roll_stiffness
+
+        s, w = self.ship, self.ship.wave_moment.omega
+        c = s.roll_stiffness - liquid_roll_stiffness(**self.liquid)
+        inertia = s.roll_inertia + liquid_roll_inertia(**self.liquid)
+        return 2.0 * s.wave_moment.amplitude / math.hypot(c - inertia * w**2, s.roll_damping * w)
 
     def gravity_bound(self) -> float:
         """Upper bound of the effective gravity |f| [m/s^2] over the motion (for c0):
@@ -143,8 +171,9 @@ class Scene:
         for d in (m.sway, m.heave):
             if d is not None:
                 bound += d.amplitude * d.omega**2
-        if m.roll is not None:  # Euler and centrifugal terms at the farthest point, DESIGN section 3
-            th, w = m.roll.amplitude, m.roll.omega
+        roll = m.roll if self.ship is None else Dof(self.ship_roll_estimate(), self.ship.wave_moment.omega)
+        if roll is not None:  # Euler and centrifugal terms at the farthest point, DESIGN section 3
+            th, w = roll.amplitude, roll.omega
             bound += th * w**2 * r + (th * w) ** 2 * r
         return bound
 

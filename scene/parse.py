@@ -9,7 +9,7 @@ from importlib import resources
 from pathlib import Path
 
 from scene.fields import Section, SceneError
-from scene.model import (BUILTIN, COUPLINGS, G, ON_INVALID, SOLVERS, SUMS, WALLS, Dof, Fluid,
+from scene.model import (BUILTIN, COUPLINGS, G, ON_INVALID, SHIP_COUPLINGS, SOLVERS, SUMS, WALLS, Dof, Fluid,
                          ModalSpec, MotionSpec, RunSpec, Scene, ShipSpec, SphSpec, Tank, first_natural_frequency)
 
 
@@ -81,21 +81,47 @@ def motion_from_dict(d, omega_r: float, default_axis) -> MotionSpec:
 def ship_from_dict(d) -> ShipSpec:
     """[ship]: one-degree-of-freedom roll of the ship without the tank liquid
     (issue 12): inertia > 0 [kg m^2], damping >= 0 [N m s/rad], stiffness > 0
-    [N m/rad], roll axis [x0, y0] in the tank frame [m], the frozen liquid's
-    inertia moved to the ship side >= 0 [kg m^2], and [ship.wave_moment]
-    (amplitude [N m], omega or omega_ratio to sqrt(c/I), phase)."""
+    [N m/rad], roll axis [x0, y0] in the tank frame [m], [ship.wave_moment]
+    (amplitude [N m], omega or omega_ratio to sqrt(c/I), phase) and the
+    coupling of the liquid's inertia (SHIP_COUPLINGS)."""
     s = d if isinstance(d, Section) else Section(d, "ship")
     inertia = s.num("roll_inertia", lo=0.0, rng="in (0, inf) kg m^2")
     damping = s.num("roll_damping", lo=0.0, lo_open=False, rng="in [0, inf) N m s/rad")
     stiffness = s.num("roll_stiffness", lo=0.0, rng="in (0, inf) N m/rad")
-    liquid = s.num("liquid_inertia", 0.0, lo=0.0, lo_open=False, rng="in [0, inf) kg m^2")
     axis = _point(s.get("roll_axis"), "ship.roll_axis")
+    coupling = s.text("coupling", "split")
+    if coupling not in SHIP_COUPLINGS:
+        raise SceneError("ship.coupling", f"must be one of {list(SHIP_COUPLINGS)}, got {coupling!r}")
     ws = s.sub("wave_moment", required=True)
     wave = _dof(ws, math.sqrt(stiffness / inertia), unit="N m",
                 reference="the ship's natural roll frequency sqrt(roll_stiffness/roll_inertia)")
     ws.finish()
     s.finish()
-    return ShipSpec(inertia, damping, stiffness, axis, wave, liquid)
+    return ShipSpec(inertia, damping, stiffness, axis, wave, coupling)
+
+
+def check_ship(ship: ShipSpec, motion: MotionSpec, solvers, tank: Tank, fluid: Fluid) -> None:
+    """What a scene with [ship] may not hold: a prescribed roll (or a motion
+    table, which prescribes it), more than one solver (each needs its own
+    ship), or a liquid whose heeling stiffness c_l (motion.still_liquid)
+    reaches the ship's: the ship would capsize statically."""
+    from motion.still_liquid import liquid_roll_stiffness
+
+    if motion.roll is not None:
+        raise SceneError("motion.roll", "a scene with [ship] computes the roll (ShipRoll): "
+                         "remove [motion.roll] or [ship]; prescribed sway and heave may stay")
+    if motion.table is not None:
+        raise SceneError("motion.table", "a motion table prescribes the roll, which [ship] computes: "
+                         "give harmonic sway/heave with [ship]")
+    if len(solvers) > 1:
+        raise SceneError("run.solvers", f"with [ship] at most one solver (each solver needs its own ship; "
+                         f"run them one after the other), got {list(solvers)!r}")
+    if solvers:
+        c_l = liquid_roll_stiffness(tank.length, tank.breadth, fluid.depth, fluid.density, ship.roll_axis, G)
+        if ship.roll_stiffness <= c_l:
+            raise SceneError("ship.roll_stiffness", f"= {ship.roll_stiffness:g} N m/rad must exceed the "
+                             f"liquid's heeling stiffness m g (h/2 - y0) + rho g D L^3/12 = {c_l:.6g} N m/rad "
+                             f"(below it the ship capsizes with its tank); allowed: ({c_l:.6g}, inf) N m/rad")
 
 
 def modal_from_dict(d) -> ModalSpec:
@@ -144,16 +170,22 @@ def scene_from_dict(raw: dict, base_dir=".") -> Scene:
     tank = tank_from_dict(top.sub("tank", required=True))
     fluid = fluid_from_dict(top.sub("fluid", required=True), tank)
     omega_r = first_natural_frequency(tank.length, fluid.depth)
-    motion = motion_from_dict(top.sub("motion") or Section({}, "motion"), omega_r, (tank.length / 2.0, 0.0))
+    ship_sec = top.sub("ship")
+    ship = None if ship_sec is None else ship_from_dict(ship_sec)
+    motion = motion_from_dict(top.sub("motion") or Section({}, "motion"), omega_r,
+                              (tank.length / 2.0, 0.0) if ship is None else ship.roll_axis)
 
     rs = top.sub("run", required=True)
     t_end = rs.num("t_end", lo=0.0)
     comm = rs.num("comm_step", 0.01, lo=0.0, hi=t_end, hi_open=False,
                   rng=f"in (0, run.t_end = {t_end:g}] s")
     solvers = rs.get("solvers", ["modal"])
-    if (not isinstance(solvers, list) or not solvers
+    if (not isinstance(solvers, list) or (not solvers and ship is None)
             or any(s not in SOLVERS for s in solvers) or len(set(solvers)) != len(solvers)):
-        raise SceneError("run.solvers", f"must be a non-empty list of distinct names from {list(SOLVERS)}, got {solvers!r}")
+        what = "a list" if ship is not None else "a non-empty list"  # [ship] alone: no solver
+        raise SceneError("run.solvers", f"must be {what} of distinct names from {list(SOLVERS)}, got {solvers!r}")
+    if ship is not None:
+        check_ship(ship, motion, solvers, tank, fluid)
     coupling = rs.text("coupling", "gauss-seidel")
     if coupling not in COUPLINGS:
         raise SceneError("run.coupling", f"must be one of {list(COUPLINGS)}, got {coupling!r}")
@@ -178,7 +210,8 @@ def scene_from_dict(raw: dict, base_dir=".") -> Scene:
     top.finish()
 
     run = RunSpec(t_end, comm, tuple(solvers), coupling, checkpoint_interval, on_invalid, fmi)
-    scene = Scene(name, tank, fluid, motion, run, modal, sph, tuple(float(p) for p in probes), plots, str(base_dir))
+    scene = Scene(name, tank, fluid, motion, run, modal, sph, tuple(float(p) for p in probes), plots, str(base_dir),
+                  ship)
     if motion.table is not None:
         tab = scene.motion_config().table
         if t_end > tab.time[-1]:

@@ -21,7 +21,7 @@ def sph_config(scene: Scene):
                      breadth=scene.tank.breadth, density=scene.fluid.density, nu_sph=sp.viscosity,
                      resolution=sp.resolution, eps_over_dx=sp.eps_over_dx, cfl=sp.cfl,
                      c0=sp.sound_speed, g_max=scene.gravity_bound(), axis=scene.motion.axis,
-                     with_roll=scene.motion_config().has_roll,
+                     with_roll=scene.rolls,
                      block_width=blk[0] if blk else 0.0, block_height=blk[1] if blk else 0.0,
                      settle=sp.settle, walls=sp.walls, shifting=sp.shifting)
 

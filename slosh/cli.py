@@ -201,13 +201,13 @@ def cmd_osp(args):
     import csv
 
     from fmus.build import build_fmus
-    from fmus.master import SOLVER_FMUS
+    from fmus.master import instances
     from fmus.osp import system_structure
     from fmus.parameters import PROBE_OUTPUTS
 
     scene = _scene(args)
     out = _out(args, ("fmus", "OspSystemStructure.xml", "libcosim_signals.csv"), outdir.default(scene.name, "-osp"))
-    build_fmus(out / "fmus", ["TankMotion"] + [SOLVER_FMUS[s][0] for s in scene.run.solvers])
+    build_fmus(out / "fmus", sorted({fmu for _, fmu, _ in instances(scene)}))
     xml = out / "OspSystemStructure.xml"
     xml.write_text(system_structure(scene))
     print(f"wrote {xml} and {out / 'fmus'}")
@@ -357,8 +357,10 @@ def build_parser():
     q.set_defaults(fn=cmd_host_env)
     q = sub.add_parser("rao", help="frequency sweep (response amplitude operator)")
     scene_args(q)
-    q.add_argument("--solver", default="modal", choices=("modal", "sph"))
-    q.add_argument("--omega-ratio", required=True, metavar="START:STOP:STEP")
+    q.add_argument("--solver", default="modal", choices=("modal", "sph", "none"),
+                   help="the tank's solver; 'none' (a scene with [ship] only): the ship alone")
+    q.add_argument("--omega-ratio", required=True, metavar="START:STOP:STEP",
+                   help="sway frequency / omega_r; with [ship]: wave-moment frequency / sqrt(c/I)")
     q.add_argument("--direction", default="up", choices=("up", "down", "both", "none"))
     q.add_argument("--periods", type=int, default=300, help="most forcing periods per frequency")
     q.add_argument("--window", type=int, default=5,

@@ -21,7 +21,7 @@ SHIP = {"roll_inertia": 2.0, "roll_damping": 0.4, "roll_stiffness": 8.0, "roll_a
 
 def test_the_ship_section_is_checked_field_by_field():
     s = ship_from_dict(SHIP)
-    assert s.natural_frequency == 2.0 and s.wave_moment.omega == 2.0 and s.liquid_inertia == 0.0
+    assert s.natural_frequency == 2.0 and s.wave_moment.omega == 2.0 and s.coupling == "split"
     for change, field, text in (
             ({"roll_inertia": 0.0}, "ship.roll_inertia", "(0, inf) kg m^2"),
             ({"roll_damping": -1.0}, "ship.roll_damping", "[0, inf) N m s/rad"),

@@ -1,0 +1,124 @@
+"""The ship-tank loop in one process, step for step what fmus.master does
+with ShipRoll and one solver FMU under Gauss-Seidel (ShipRoll steps first
+with the tank moment of t_k held, then the solver with the ship's kinematics
+at t_k+1; tests/test_ship.py checks that both give the same signals), for
+the frequency sweeps of `slosh rao` on a scene with [ship], where the FMU
+calls would cost more than the modal system itself.
+
+ShipPeriods runs whole periods of the wave moment: n = ceil(T / comm_step)
+communication steps of T/n per period, from rest (with the scene's ramp) or
+from the state of the previous frequency (no ramp)."""
+
+from dataclasses import replace
+
+import numpy as np
+
+from motion.ship_roll import RollShip, RollState
+from motion.still_liquid import liquid_roll_inertia
+from scene.solvers import modal_config, sph_config
+
+
+def roll_ship(scene, omega=None, warm=False) -> RollShip:
+    """The RollShip of a scene with [ship] (fmus.parameters.ship_values: the
+    same numbers ShipRoll gets), its wave frequency replaced by omega [rad/s]
+    if given; a warm sweep point starts without the ramp."""
+    from fmus.parameters import ship_values
+
+    p = ship_values(scene)
+    return RollShip(p["roll_inertia"], p["roll_damping"], p["roll_stiffness"], p["wave_amplitude"],
+                    p["wave_omega"] if omega is None else omega, p["wave_phase"],
+                    0.0 if warm else p["ramp_start"], 0.0 if warm else p["ramp_duration"], p["liquid_inertia"])
+
+
+def tank_solver(scene, probes_x):
+    """The scene's solver object (modal or SPH) and a function giving eta at probes_x [m], or (None, None)."""
+    if not scene.run.solvers:
+        return None, None
+    if scene.run.solvers[0] == "modal":
+        from modal_core import ModalSolver
+
+        s = ModalSolver(modal_config(scene))
+        return s, lambda: s.elevation(probes_x)
+    from sph_core.solver import SPHSolver
+
+    s = SPHSolver(sph_config(scene), list(probes_x))
+    return s, s.elevations
+
+
+class ShipLoop:
+    """ShipRoll and the scene's solver (if any) coupled as the master couples
+    their FMUs (module docstring). `tank_moment` is what ShipRoll holds."""
+
+    def __init__(self, scene, ship: RollShip, probes_x=()):
+        self.ship = RollState(ship)
+        self.solver, self._eta = tank_solver(scene, np.asarray(probes_x, dtype=float))
+        self.split = scene.ship.coupling == "split"
+        self.inertia = liquid_roll_inertia(**scene.liquid)
+        self.tank_moment = 0.0
+
+    def step(self, t: float, h: float) -> None:
+        if not self.ship.advance(h, self.tank_moment):
+            raise FloatingPointError(f"the roll diverged in the step from t = {t:g} s")
+        if self.solver is not None:
+            kin = self.ship.kinematics(self.tank_moment)
+            self.solver.advance(t, h, kin)
+            moment = self.solver.loads()[2]
+            self.tank_moment = moment + self.inertia * kin[8] if self.split else moment
+
+    def elevations(self) -> np.ndarray:
+        return self._eta() if self._eta is not None else np.zeros(0)
+
+    def state(self) -> dict:
+        return {"phi": self.ship.phi, "rate": self.ship.rate, "tank_moment": self.tank_moment,
+                "solver": None if self.solver is None else self.solver.state()}
+
+    def restore(self, state: dict) -> None:
+        """Continue from a state() of another frequency (time restarts at 0)."""
+        self.ship.phi, self.ship.rate, self.tank_moment = state["phi"], state["rate"], state["tank_moment"]
+        if self.solver is not None:
+            self.solver.restore({**state["solver"], "t": 0.0})
+
+
+class ShipPeriods:
+    """One wave frequency of a ship sweep: period() -> (extremes (n_probes + 1, 2):
+    max, min of eta [m] at each probe and, last, of the roll [rad] over the
+    period; validity code: 0, or 1 once the solver left its range or failed)."""
+
+    def __init__(self, scene, omega: float, probes_x, state0=None):
+        warm = state0 is not None
+        if warm and scene.run.solvers == ["sph"] or warm and scene.run.solvers == ("sph",):
+            scene = replace(scene, sph=replace(scene.sph, settle=0.0))
+        self.loop = ShipLoop(scene, roll_ship(scene, omega, warm), probes_x)
+        if warm:
+            self.loop.restore(state0)
+        self.T = 2.0 * np.pi / omega
+        self.n = int(np.ceil(self.T / scene.run.comm_step - 1e-9))
+        self.t, self.failed = 0.0, False
+        self.nprobes = len(probes_x)
+
+    def _valid(self) -> bool:
+        s = self.loop.solver
+        return s is None or not hasattr(s, "validity") or s.validity().ok
+
+    def period(self):
+        ext = np.array([[-np.inf, np.inf]] * (self.nprobes + 1))
+        if self.failed:
+            return ext, 1
+        h = self.T / self.n
+        try:
+            for k in range(self.n):
+                self.loop.step(self.t + k * h, h)
+                values = np.append(self.loop.elevations(), self.loop.ship.phi)
+                ext[:, 0] = np.maximum(ext[:, 0], values)
+                ext[:, 1] = np.minimum(ext[:, 1], values)
+        except Exception:  # the solver failed (SPHFailure) or the roll diverged: the point ends here
+            self.failed = True
+            return ext, 1
+        self.t += self.T
+        if not self._valid():
+            self.failed = True
+            return ext, 1
+        return ext, 0
+
+    def state(self) -> dict:
+        return self.loop.state()
