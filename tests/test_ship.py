@@ -1,0 +1,174 @@
+"""The ship that rolls with its tank (issue 12, items 2, 3 and 5): the
+[ship] scene section, the two-way coupling through the FMUs, and the
+validation of the coupled ship (quasi-static, anti-roll, energy).
+
+Tolerances and where they come from:
+- master against fmus.ship_loop: the same arithmetic in the same order, so
+  round-off only (1e-12 rad against a roll of 2e-3 rad);
+- quasi-static roll A / c_eff within 2% (issue 12): at omega_ratio 0.05 the
+  frozen ship's dynamic amplification 1/(1 - (w/w_eff)^2) is +0.3% and the
+  modal quasi-static moment is 0.02% below c_l (tests/test_modal.py);
+- anti-roll: >= 50% less roll at the ship's natural frequency (issue 12);
+- energy: 2%. The modal loads leave out the dispersive part of the wall
+  pressure ((k h)^2/3 = 0.9% of the first mode at lr1) and the horizontal
+  Euler force over the depth, so the modal liquid is not exactly
+  energy-consistent under roll: measured 1.3% of the wave work, the same at
+  comm_step 0.01, 0.005, 0.0025 s and at amplitudes 1 and 0.1 N m (a model
+  property, not a numerical error)."""
+
+import numpy as np
+import pytest
+
+from fmus.ship_loop import ShipLoop, ShipPeriods, roll_ship
+from motion.still_liquid import liquid_roll_inertia, liquid_roll_stiffness
+from scene import SceneError, load_scene
+
+
+def test_still_liquid_inertia_and_stiffness_of_the_lr1_layer():
+    """I_l = rho D (h L^3/12 + L h^3/3) about the bottom centre; c_l = m g h/2 + rho g D L^3/12."""
+    L, D, h, rho = 1.175, 0.12, 0.06, 1000.0
+    kw = dict(length=L, breadth=D, depth=h, density=rho, axis=(L / 2, 0.0))
+    assert liquid_roll_inertia(**kw) == pytest.approx(rho * D * (h * L**3 / 12 + L * h**3 / 3), rel=1e-14)
+    assert liquid_roll_stiffness(**kw) == pytest.approx(rho * D * L * h * 9.81 * h / 2 + rho * 9.81 * D * L**3 / 12,
+                                                        rel=1e-14)
+
+
+@pytest.mark.parametrize("sets, field, text", [
+    (["motion.roll.amplitude=0.1", "motion.roll.omega_ratio=1.0"], "motion.roll", "remove [motion.roll] or [ship]"),
+    (["run.solvers=['modal', 'sph']"], "run.solvers", "at most one solver"),
+    (["ship.roll_stiffness=100.0"], "ship.roll_stiffness", "must exceed the liquid's heeling stiffness"),
+    (["ship.coupling='implicit'"], "ship.coupling", "['split', 'whole']"),
+    (["ship.roll_inertia=-1.0"], "ship.roll_inertia", "(0, inf) kg m^2"),
+    (["ship.wave_moment.amplitude=nan"], "ship.wave_moment.amplitude", "finite"),
+    (["ship.roll_axis=[0.5]"], "ship.roll_axis", "[x0, y0]"),
+])
+def test_a_ship_scene_refuses_what_it_cannot_run(sets, field, text):
+    with pytest.raises(SceneError) as err:
+        load_scene("antiroll", sets)
+    assert err.value.field == field and text in str(err.value), str(err.value)
+
+
+def test_a_ship_alone_needs_no_solver_and_sway_may_stay():
+    alone = load_scene("antiroll", ["run.solvers=[]"])
+    assert alone.run.solvers == () and alone.rolls
+    from fmus.master import connections, instances
+    assert [i[:2] for i in instances(alone)] == [("ship", "ShipRoll")] and connections(alone) == []
+    swayed = load_scene("antiroll", ["motion.sway.amplitude=0.001", "motion.sway.omega=2.0"])
+    links = connections(swayed)
+    assert ("motion", "sway_acc", "modal", "sway_acc") in links and ("ship", "roll_acc", "modal", "roll_acc") in links
+    assert ("modal", "ship_moment", "ship", "tank_moment") in links
+    assert ("motion", "roll", "modal", "roll") not in links
+
+
+@pytest.mark.integration
+def test_the_master_couples_ship_and_tank_as_the_in_process_loop(fmus, tmp_path):
+    """Gauss-Seidel through the FMUs = fmus.ship_loop step for step; Jacobi within 5% of it (both are
+    first order, with half-step shifts of opposite sign: they differ by ~ omega dt = 2%; measured 3.1%)."""
+    from fmus.master import cosimulate
+
+    scene = load_scene("antiroll", ["run.t_end=20.0"])
+    res = cosimulate(scene, fmus, signals_csv=tmp_path / "signals.csv")
+    assert res.completed and res.columns[1:5] == ["ship.roll", "ship.roll_rate", "ship.roll_acc", "ship.tank_moment"]
+    loop, dt = ShipLoop(scene, roll_ship(scene)), scene.run.comm_step
+    roll, moment = [0.0], [0.0]
+    for k in range(len(res.time) - 1):
+        loop.step(k * dt, dt)
+        roll.append(loop.ship.phi)
+        moment.append(loop.tank_moment)
+    assert np.max(np.abs(res.signal("ship.roll") - roll)) < 1e-12 < np.max(np.abs(roll))
+    assert np.max(np.abs(res.signal("ship.tank_moment") - moment)) < 1e-9 * np.max(np.abs(moment))
+    jac = cosimulate(load_scene("antiroll", ["run.t_end=20.0", "run.coupling='jacobi'"]), fmus)
+    assert np.max(np.abs(jac.signal("ship.roll") - roll)) < 0.05 * np.max(np.abs(roll))
+
+
+def _steady_roll(scene, ratio, periods=300):
+    """Steady roll amplitude [rad] at omega = ratio sqrt(c/I) (the sweep's criterion, fmus.rao)."""
+    from fmus.rao import PointSpec, compute_point
+
+    row, _ = compute_point(PointSpec(scene, "modal", ratio, "none", periods, 5, 1e-3))
+    assert row["valid"] and row["steady"], row
+    return row["roll_max"]
+
+
+def test_quasi_static_roll_is_the_wave_moment_over_the_reduced_stiffness():
+    """omega_ratio 0.05: roll amplitude A / (c - c_l) within 2%."""
+    scene = load_scene("antiroll", ["motion.ramp.duration=60.0"])
+    c_eff = scene.ship.roll_stiffness - liquid_roll_stiffness(**scene.liquid)
+    amplitude = _steady_roll(scene, 0.05, periods=20)
+    exact = scene.ship.wave_moment.amplitude / c_eff
+    print(f"MEASURED quasi-static roll / (A/c_eff) - 1 = {amplitude / exact - 1:+.2e} (c_eff = {c_eff:.6g} N m/rad)")
+    assert amplitude == pytest.approx(exact, rel=0.02)
+
+
+def test_the_tuned_tank_halves_the_roll_and_splits_the_resonance(tmp_path):
+    """At sqrt(c/I) the modal tank takes >= 50% off the ship's roll; its RAO has
+    two peaks, one each side, and the ship alone one, at sqrt(c/I)."""
+    from fmus.rao import sweep
+
+    scene = load_scene("antiroll", ["output.plots=false"])
+    ratios = np.round(np.arange(0.6, 1.41, 0.04), 2)
+    rows = {s: sweep(scene, ratios, "up", out_dir=tmp_path / s, solver=s, tol=2e-3, scheduler="serial")
+            for s in ("modal", "none")}
+    tank, alone = (np.array([r["roll_max"] for r in rows[s]]) for s in ("modal", "none"))
+    at1 = int(np.argmin(np.abs(ratios - 1.0)))
+    print("MEASURED antiroll RAO (omega_ratio, roll alone, roll with tank):",
+          [(float(r), float(a), float(t)) for r, a, t in zip(ratios, alone, tank)])
+    assert tank[at1] <= 0.5 * alone[at1]
+    peaks = [i for i in range(1, len(ratios) - 1) if tank[i] > tank[i - 1] and tank[i] > tank[i + 1]]
+    assert len(peaks) == 2 and ratios[peaks[0]] < 1.0 < ratios[peaks[1]], peaks
+    assert all(tank[p] > 5 * tank[at1] for p in peaks)
+    assert [i for i in range(1, len(ratios) - 1) if alone[i] > alone[i - 1] and alone[i] > alone[i + 1]] == [at1]
+
+
+def test_the_energy_of_the_coupled_run_balances():
+    """Wave work = ship damping + Keulegan dissipation + stored energy, over 200 s from rest, within 2%."""
+    scene = load_scene("antiroll")
+    ship = roll_ship(scene)
+    loop = ShipLoop(scene, ship)
+    s, dt = loop.solver, scene.run.comm_step
+    cf, cfg = s.coefs, s.config
+    c_l = liquid_roll_stiffness(**scene.liquid)
+
+    def powers(t):
+        """wave power, ship damping, liquid dissipation rho D (L/2) h sum c_m beta_m U_m^2 [W] (modal eq. III.8
+        times rho D (L/2) h c_m U_m: the Keulegan term)."""
+        r = loop.ship.rate
+        return np.array([ship.wave_moment(t) * r, ship.damping * r**2,
+                         cfg.density * cfg.breadth * cfg.length / 2 * cfg.depth
+                         * np.sum(cf.beta * s.U**2 / cf.inv_inertia)])
+
+    work = np.zeros(3)
+    for k in range(20000):
+        before = powers(k * dt)
+        loop.step(k * dt, dt)
+        work += 0.5 * dt * (before + powers((k + 1) * dt))
+    st = loop.ship
+    stored = (0.5 * (ship.inertia + ship.liquid_inertia) * st.rate**2 + 0.5 * (ship.stiffness - c_l) * st.phi**2
+              + cfg.density * cfg.breadth * cfg.length / 4 * np.sum(cfg.g * s.H**2 + cfg.depth * s.U**2 / cf.inv_inertia))
+    wave, damping, liquid = work
+    residual = (wave - damping - liquid - stored) / wave
+    print(f"MEASURED energy over 200 s: wave {wave:.5g} J = ship damping {damping:.5g} + liquid {liquid:.5g} "
+          f"+ stored {stored:.5g} J; residual {residual:+.2e} of the wave work")
+    assert liquid > 5 * damping  # the tank is the ship's main damper at tuning
+    assert abs(residual) < 0.02
+
+
+@pytest.mark.parametrize("ratio", [0.5, 2.0, 10.0])
+def test_the_split_exchange_is_stable_where_the_whole_moment_is_not(ratio):
+    """Liquid-to-ship inertia ratio I_l/I: with the whole moment exchanged the
+    held moment feeds -I_l/I of the roll acceleration back per step (unstable
+    above 1); with the frozen inertia on the ship side nothing is fed back
+    (docs/ship.md has the map through the FMUs, benchmarks/ship_coupling.py)."""
+    sets = lambda coupling: [f"ship.roll_inertia={liquid_roll_inertia(**load_scene('antiroll').liquid) / ratio!r}",
+                             "ship.roll_stiffness=400.0", "ship.roll_damping=1.0", "ship.wave_moment.amplitude=1.0",
+                             f"ship.coupling='{coupling}'", "motion.ramp.duration=1.0"]
+    peaks = {}
+    for coupling in ("split", "whole"):
+        scene = load_scene("antiroll", sets(coupling))
+        p = ShipPeriods(scene, scene.ship.natural_frequency, [])
+        peaks[coupling] = [p.period()[0][-1, 0] for _ in range(5)]
+    assert np.all(np.isfinite(peaks["split"])) and peaks["split"][-1] < 0.05
+    if ratio < 1.0:
+        assert peaks["whole"][-1] == pytest.approx(peaks["split"][-1], rel=0.05)
+    else:
+        assert not np.all(np.isfinite(peaks["whole"])) or peaks["whole"][-1] > 100 * peaks["split"][-1]
