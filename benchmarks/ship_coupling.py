@@ -15,13 +15,15 @@ reference's.
 
     python benchmarks/ship_coupling.py [--quick] [--sph]
 
---sph adds the SPH tank (h/dx = 4) at the communication step 0.01 s.
+--sph adds the SPH tank (h/dx = 4) at 0.01, 0.005 and 0.002 s (Gauss-Seidel),
+its roll_max_ratio against the same modal reference.
 Writes benchmarks/results/ship_coupling.json."""
 
 import argparse
 import sys
 import tempfile
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -42,8 +44,10 @@ def scene_for(ratio, comm_step, split, coupling, solver="modal"):
             f"ship.wave_moment.amplitude={0.01 * c!r}", "ship.wave_moment.omega_ratio=1.0",
             f"ship.coupling='{'split' if split else 'whole'}'", f"run.coupling='{coupling}'",
             f"run.comm_step={comm_step!r}", "run.t_end=6.0", "motion.ramp.duration=2.0",
-            f"run.solvers=['{solver}']", "sph.resolution=4", "run.checkpoint_interval=0"]
-    return load_scene("antiroll", sets)
+            "sph.resolution=4", "run.checkpoint_interval=0"]
+    scene = load_scene("antiroll", sets)
+    # the SPH tank past the validator's bound (scene.parse.SPH_INERTIA_RATIO) is what this measures
+    return replace(scene, run=replace(scene.run, solvers=(solver,)))
 
 
 def run(scene, fmus):
@@ -76,7 +80,7 @@ def main():
     args = ap.parse_args()
     from fmus.build import build_fmus
 
-    ratios = [0.5, 2.0, 10.0] if args.quick else [0.1, 0.5, 0.9, 1.1, 2.0, 10.0]
+    ratios = [0.5, 2.0, 10.0] if args.quick else [0.1, 0.5, 0.9, 1.1, 2.0, 5.0, 10.0]
     steps = [0.001, 0.01] if args.quick else [0.001, 0.005, 0.01, 0.05]
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
@@ -86,7 +90,7 @@ def main():
             cases = [(dt, split, c, "modal") for dt in steps for split in (True, False)
                      for c in ("gauss-seidel", "jacobi")]
             if args.sph:
-                cases += [(0.01, split, "gauss-seidel", "sph") for split in (True, False)]
+                cases += [(dt, split, "gauss-seidel", "sph") for dt in (0.01, 0.005, 0.002) for split in (True, False)]
             for dt, split, coupling, solver in cases:
                 r = run(scene_for(ratio, dt, split, coupling, solver), fmus)
                 ratio_max = r["roll_max"] / ref

@@ -23,7 +23,7 @@ import traceback
 import numpy as np
 
 from fmus.archive import pack, unpack
-from fmus.parameters import KINEMATICS, PROBE_OUTPUTS, PROFILE_X, parameter_name
+from fmus.parameters import INPUT_MODES, KINEMATICS, PROBE_OUTPUTS, PROFILE_X, parameter_name
 from scene import G
 
 
@@ -86,6 +86,7 @@ def start_solver(slave, parameters, outputs, descriptions) -> None:
     3.0, the profile."""
     slave.author, slave.description = "slosh", slave.__doc__
     slave._refusal, slave._initialized, slave._solver, slave._warned = None, False, None, False
+    slave._previous, slave._previous_dt = None, 0.0  # inputs of the last step (input_values)
     register_parameters(slave, parameters)
     register_kinematics(slave, "input")
     register_outputs(slave, outputs, descriptions, boolean=("valid",))
@@ -116,9 +117,10 @@ def publish_elevations(slave, values) -> None:
         slave.eta_profile = np.asarray(values[len(PROBE_OUTPUTS):], dtype=float)
 
 
-def publish_loads(slave, loads) -> None:
+def publish_loads(slave, loads, roll_acc) -> None:
     """(force_x, force_y, moment) [N, N, N m] of a solver to its outputs, and
-    ship_moment = moment + I_l roll_acc with I_l = motion.still_liquid's
+    ship_moment = moment + I_l roll_acc (roll_acc [rad/s^2] the solver's at
+    the step's end) with I_l = motion.still_liquid's
     liquid_roll_inertia of the tank parameters (issue 12, item 3: a ship that
     carries I_l itself takes this moment; the frozen liquid's inertial part
     then never crosses the communication step)."""
@@ -127,7 +129,35 @@ def publish_loads(slave, loads) -> None:
     slave.force_x, slave.force_y, slave.moment = (float(v) for v in loads)
     inertia = liquid_roll_inertia(slave.tank_length, slave.tank_breadth, slave.fluid_depth, slave.fluid_density,
                                   (slave.roll_axis_x, slave.roll_axis_y))
-    slave.ship_moment = slave.moment + inertia * slave.roll_acc
+    slave.ship_moment = slave.moment + inertia * roll_acc
+
+
+def check_input_mode(slave) -> None:
+    from scene import SceneError
+
+    if slave.input_mode not in INPUT_MODES:
+        raise SceneError("run.inputs", f"input_mode must be one of {list(INPUT_MODES)}, got {slave.input_mode!r}")
+
+
+def input_values(slave, names, dt):
+    """(inputs over the step from t to t + dt at its start, at its end or
+    None when held) by the parameter input_mode (FMI 2.0 and 3.0 take no
+    input derivatives, so the FMU reconstructs the slope from its inputs at
+    the previous step, kept in _previous and _previous_dt):
+    - hold: the inputs as set, held (first order in dt);
+    - interpolate: the inputs were set at t + dt (Gauss-Seidel, from FMUs
+      stepped first): linear from the previous step's to these;
+    - extrapolate: the inputs were set at t (Jacobi, or upstream of the FMUs
+      they come from): linear through the previous step's, to t + dt.
+    Both linear modes are second order; the first step holds."""
+    now = [float(getattr(slave, n)) for n in names]
+    prev, prev_dt = slave._previous, slave._previous_dt
+    slave._previous, slave._previous_dt = now, dt
+    if slave.input_mode == "hold" or prev is None:
+        return now, None
+    if slave.input_mode == "interpolate":
+        return prev, now
+    return now, [a + (a - b) * dt / prev_dt for a, b in zip(now, prev)]
 
 
 def parameter_values(slave, specs) -> dict:

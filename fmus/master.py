@@ -80,6 +80,14 @@ def instances(scene, snapshot_dir="") -> list:
     return units + [(s, SOLVER_FMUS[s][0], SOLVER_FMUS[s][1](scene, snapshot_dir)) for s in scene.run.solvers]
 
 
+def jacobi(scene):
+    """The scene as a fixed-step host (libcosim, ecos) runs it: Jacobi order,
+    so that run.inputs = "linear" makes the solvers extrapolate."""
+    from dataclasses import replace
+
+    return replace(scene, run=replace(scene.run, coupling="jacobi"))
+
+
 def connections(scene) -> list:
     """(from instance, output, to instance, input) of the scene's co-simulation:
     the nine kinematics to every solver (roll, roll_rate, roll_acc from the

@@ -16,7 +16,7 @@ class ModalSloshingModel:
     """Boussinesq modal sloshing model (Antuono et al., eqs. III.3-III.9)"""
 
     PARAMETERS = MODAL_PARAMETERS
-    STATE_ATTRS = ("_refusal", "_initialized", "_warned")
+    STATE_ATTRS = ("_refusal", "_initialized", "_warned", "_previous", "_previous_dt")
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -28,6 +28,7 @@ class ModalSloshingModel:
         from modal_core.coefficients import range_warnings
         from scene import modal_from_dict
 
+        adapter.check_input_mode(self)
         p = adapter.parameter_values(self, MODAL_PARAMETERS)
         tank, fluid = adapter.tank_and_fluid(p)
         modal = modal_from_dict({"modes": p["modes"], "dt": p["solver_step"],
@@ -44,7 +45,7 @@ class ModalSloshingModel:
     def _publish(self):
         s = self._solver
         adapter.publish_elevations(self, s.elevation(self._x))
-        adapter.publish_loads(self, s.loads())
+        adapter.publish_loads(self, s.loads(), s.roll_acc)
         v = s.validity()
         self.valid = v.ok
         if not v.ok and not self._warned:
@@ -56,7 +57,7 @@ class ModalSloshingModel:
         if not adapter.inputs_usable(self, t):
             return False
         saved = self._solver.y.copy()
-        self._solver.advance(t, dt, [getattr(self, n) for n in KINEMATICS])
+        self._solver.advance(t, dt, *adapter.input_values(self, KINEMATICS, dt))
         if self._publish().code == NOT_FINITE:
             self._solver.y[:] = saved
             self._publish()

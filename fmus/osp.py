@@ -7,7 +7,7 @@ OSP host) runs the same co-simulation as `slosh run --coupling jacobi`."""
 from xml.dom import minidom
 from xml.etree import ElementTree as ET
 
-from fmus.master import connections, instances
+from fmus.master import connections, instances, jacobi
 from fmus.parameters import fmi_type
 
 NAMESPACE = "http://opensimulationplatform.com/MSMI/OSPSystemStructure"
@@ -29,7 +29,7 @@ def system_structure(scene, fmu_dir: str = "fmus") -> str:
     ET.SubElement(root, "BaseStepSize").text = step
     ET.SubElement(root, "Algorithm").text = "fixedStep"
     sims = ET.SubElement(root, "Simulators")
-    units = instances(scene)
+    units = instances(jacobi(scene))
     for name, fmu, values in units:
         sim = ET.SubElement(sims, "Simulator", name=name, source=f"{fmu_dir}/{fmu}.fmu", stepSize=step)
         _initial_values(sim, values)

@@ -35,13 +35,17 @@ TANK_PARAMETERS = (
     ("roll_axis_x", "motion.roll.axis[0]", float, "m", "roll axis x0 for the moment"),
     ("roll_axis_y", "motion.roll.axis[1]", float, "m", "roll axis y0 for the moment"),
 )
-MODAL_PARAMETERS = TANK_PARAMETERS + (
+INPUT_MODES = ("hold", "interpolate", "extrapolate")  # fmus.adapter.input_values
+INPUT_PARAMETER = ("input_mode", "run.inputs", str, "",
+                   "inputs over a step: hold; interpolate (set at the step's end, Gauss-Seidel) or "
+                   "extrapolate (set at its start, Jacobi) linearly from the previous step's")
+MODAL_PARAMETERS = TANK_PARAMETERS + (INPUT_PARAMETER,) + (
     ("modes", "modal.modes", int, "", "number of modes N"),
     ("solver_step", "modal.dt", float, "s", "RK4 step; 0: automatic 0.25/omega_N"),
     ("steepness_limit", "modal.steepness_limit", float, "", "max |d eta/dx| of the validity monitor"),
 )
 
-SPH_PARAMETERS = TANK_PARAMETERS + (
+SPH_PARAMETERS = TANK_PARAMETERS + (INPUT_PARAMETER,) + (
     ("resolution", "sph.resolution", float, "", "particles over the depth, h/dx"),
     ("sph_viscosity", "sph.viscosity", float, "m2/s", "SPH viscosity nu_sph"),
     ("eps_over_dx", "sph.eps_over_dx", float, "", "smoothing length / particle spacing"),
@@ -67,6 +71,7 @@ SHIP_PARAMETERS = (
     ("wave_amplitude", "ship.wave_moment.amplitude", float, "N.m", "wave roll moment amplitude"),
     ("wave_omega", "ship.wave_moment.omega", float, "rad/s", "wave roll moment frequency"),
     ("wave_phase", "ship.wave_moment.phase", float, "rad", "wave roll moment phase"),
+    INPUT_PARAMETER,
 ) + _RAMP
 DEFAULT_SCENE = "lr1"  # the FMUs' start values and default experiment: `slosh run lr1`
 
@@ -109,9 +114,19 @@ def motion_values(scene: Scene) -> dict:
     return out
 
 
+def input_mode(scene: Scene, ship=False) -> str:
+    """input_mode of an FMU in the scene's run: run.inputs = "linear" makes a
+    solver interpolate under Gauss-Seidel (its inputs come from FMUs stepped
+    before it, at the step's end) and extrapolate under Jacobi; ShipRoll steps
+    before the solvers, so it extrapolates under both."""
+    if scene.run.inputs == "hold":
+        return "hold"
+    return "extrapolate" if ship or scene.run.coupling == "jacobi" else "interpolate"
+
+
 def modal_values(scene: Scene) -> dict:
     t, f, md = scene.tank, scene.fluid, scene.modal
-    return {"tank_length": t.length, "tank_breadth": t.breadth, "tank_height": t.height,
+    return {"input_mode": input_mode(scene), "tank_length": t.length, "tank_breadth": t.breadth, "tank_height": t.height,
             "fluid_depth": f.depth, "fluid_density": f.density, "fluid_viscosity": f.viscosity,
             "roll_axis_x": scene.motion.axis[0], "roll_axis_y": scene.motion.axis[1],
             "modes": md.modes, "solver_step": md.dt, "steepness_limit": md.steepness_limit}
@@ -119,7 +134,7 @@ def modal_values(scene: Scene) -> dict:
 
 def sph_values(scene: Scene, snapshot_dir="") -> dict:
     sp = scene.sph
-    return {**{k: v for k, v in modal_values(scene).items() if k in {n for n, *_ in TANK_PARAMETERS}},
+    return {**{k: v for k, v in modal_values(scene).items() if k in {n for n, *_ in TANK_PARAMETERS + (INPUT_PARAMETER,)}},
             "resolution": sp.resolution, "sph_viscosity": sp.viscosity, "eps_over_dx": sp.eps_over_dx,
             "cfl": sp.cfl, "sound_speed": sp.sound_speed, "gravity_bound": scene.gravity_bound(),
             "walls": sp.walls, "shifting": int(sp.shifting),
@@ -156,7 +171,7 @@ def ship_values(scene: Scene) -> dict:
     return {"roll_inertia": s.roll_inertia, "roll_damping": s.roll_damping, "roll_stiffness": s.roll_stiffness,
             "liquid_inertia": liquid_roll_inertia(**scene.liquid) if split else 0.0,
             "wave_amplitude": w.amplitude, "wave_omega": w.omega, "wave_phase": w.phase,
-            "ramp_start": m.ramp_start, "ramp_duration": m.ramp_duration}
+            "ramp_start": m.ramp_start, "ramp_duration": m.ramp_duration, "input_mode": input_mode(scene, ship=True)}
 
 
 def default_values() -> dict:
@@ -173,7 +188,8 @@ def default_ship(omega_n: float) -> dict:
     default scene's first sloshing frequency), 5% of critical damping, and a
     wave moment of 0.05 N m at omega_n."""
     return {"roll_inertia": 1.0, "roll_damping": 2 * 0.05 * omega_n, "roll_stiffness": omega_n**2,
-            "liquid_inertia": 0.0, "wave_amplitude": 0.05, "wave_omega": omega_n, "wave_phase": 0.0}
+            "liquid_inertia": 0.0, "wave_amplitude": 0.05, "wave_omega": omega_n, "wave_phase": 0.0,
+            "input_mode": "hold"}
 
 
 def default_experiment():

@@ -46,7 +46,7 @@ def plot_run(scene, result, out_dir) -> list:
         return y
 
     h = scene.fluid.depth
-    who = f"{scene.name} ({', '.join(solvers) or 'motion only'})"
+    who = f"{scene.name} ({', '.join(solvers) or ('ship alone' if scene.ship else 'motion only')})"
     probes = [(f"eta/h [-], {label}", [(s, valid(s, p) / h) for s in solvers])
               for p, label in PROBE_LABELS.items()]
     motion = [(f"{q} [{unit}]", [(who_, result.signal(f"{who_}.{q}"))
@@ -55,10 +55,13 @@ def plot_run(scene, result, out_dir) -> list:
     motion = [panel for panel in motion if panel[1]]  # the ship computes the roll: roll and tank_moment from it
     loads = [(f"{q} [{unit}]", [(s, valid(s, q)) for s in solvers])
              for q, unit in (("force_x", "N"), ("force_y", "N"), ("moment", "N m"))]
+    moved = _panels(t, motion, f"{who}: tank motion" + (" (ship roll)" if scene.ship else ""), out_dir / "motion.png")
+    if not solvers:  # a ship alone: no liquid
+        return [moved]
     return [
         _panels(t, probes, f"{who}: free-surface elevation at the probes (h = {h:g} m)",
                 out_dir / "probes.png", marks),
-        _panels(t, motion, f"{who}: tank motion" + (" (ship roll)" if scene.ship else ""), out_dir / "motion.png"),
+        moved,
         _panels(t, loads, f"{who}: liquid loads on the tank (tank axes)", out_dir / "loads.png", marks),
     ]
 
@@ -105,19 +108,24 @@ def legend_rao(ax, kinds) -> None:
     ax.legend(handles, labels, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize="small")
 
 
-def plot_rao(scene, rows, out_path, solver="modal") -> Path:
+def plot_rao(scene, rows, out_path, solver="modal", alone=None) -> Path:
     """eta_100_max/h against omega/omega_r; with [ship], roll_max against the
-    wave-moment frequency over sqrt(c/I)."""
+    wave-moment frequency over sqrt(c/I), with the rows of the ship alone
+    (alone) dashed beside it."""
     fig, ax = plt.subplots(figsize=(10, 5))
     if scene.ship is None:
         kinds = draw_rao(ax, rows, "eta_100_max", scene.fluid.depth, solver)
         ax.set_xlabel("omega/omega_r [-]")
         ax.set_ylabel("max eta/h [-] at x/L = 1 (last window)")
+        ax.set_title(f"{scene.name}: response amplitude operator ({solver})")
     else:
         kinds = draw_rao(ax, rows, "roll_max", 1.0, "ship alone" if solver == "none" else f"ship + {solver} tank")
+        if alone:
+            kinds |= draw_rao(ax, alone, "roll_max", 1.0, "ship alone", marker="s", ls="--")
         ax.set_xlabel("omega/sqrt(c/I) [-] (wave moment)")
         ax.set_ylabel("roll amplitude [rad] (last window)")
-    ax.set_title(f"{scene.name}: response amplitude operator ({solver})")
+        tank = "" if solver == "none" else f" with the {solver} tank" + (" and alone" if alone else "")
+        ax.set_title(f"{scene.name}: roll response amplitude operator of the ship{tank}")
     ax.grid(alpha=0.3)
     legend_rao(ax, kinds)
     return _save(fig, Path(out_path))

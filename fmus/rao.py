@@ -373,7 +373,12 @@ def sweep(scene, ratios, direction="up", out_dir=".", n_periods=300, window=5, s
     folder.rewrite(rows)
     if scene.plots:
         from fmus.plots import plot_rao
-        plot_rao(scene, rows, Path(out_dir) / "rao.png", solver)
+
+        alone = None
+        if scene.ship is not None and solver != "none":  # the ship alone beside it: seconds, in alone/
+            alone = sweep(replace(scene, plots=False), ratios, direction, Path(out_dir) / "alone", n_periods,
+                          window, "none", tol, "serial", should_stop=should_stop, force=force)
+        plot_rao(scene, rows, Path(out_dir) / "rao.png", solver, alone)
     return rows
 
 

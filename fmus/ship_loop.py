@@ -55,14 +55,24 @@ class ShipLoop:
         self.split = scene.ship.coupling == "split"
         self.inertia = liquid_roll_inertia(**scene.liquid)
         self.tank_moment = 0.0
+        self.linear = scene.run.inputs == "linear"  # as fmus.adapter.input_values under Gauss-Seidel
+        self._last = None  # (tank moment, kinematics, step) of the previous step
 
     def step(self, t: float, h: float) -> None:
-        if not self.ship.advance(h, self.tank_moment):
+        m_end = kin_start = None
+        if self.linear and self._last is not None:  # the ship extrapolates the moment, the solver interpolates
+            m_end = self.tank_moment + (self.tank_moment - self._last[0]) * h / self._last[2]
+            kin_start = self._last[1]
+        if not self.ship.advance(h, self.tank_moment, m_end):
             raise FloatingPointError(f"the roll diverged in the step from t = {t:g} s")
+        kin = self.ship.kinematics(self.tank_moment if m_end is None else m_end)
         if self.solver is not None:
-            kin = self.ship.kinematics(self.tank_moment)
-            self.solver.advance(t, h, kin)
+            if kin_start is None:
+                self.solver.advance(t, h, kin)
+            else:
+                self.solver.advance(t, h, kin_start, kin)
             moment = self.solver.loads()[2]
+            self._last = (self.tank_moment, kin, h)
             self.tank_moment = moment + self.inertia * kin[8] if self.split else moment
 
     def elevations(self) -> np.ndarray:

@@ -21,13 +21,15 @@ class ShipRollModel:
     """One-degree-of-freedom ship roll driven by a wave moment and the tank's moment"""
 
     PARAMETERS = SHIP_PARAMETERS
-    STATE_ATTRS = ("_refusal", "_initialized", "_start", "_t", "_phi", "_rate")
+    STATE_ATTRS = ("_refusal", "_initialized", "_start", "_t", "_phi", "_rate", "_previous", "_previous_dt",
+                   "_moment_end")
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
         self.author, self.description = "slosh", self.__doc__
         self._refusal, self._initialized = None, False
         self._start, self._t, self._phi, self._rate = 0.0, 0.0, 0.0, 0.0
+        self._previous, self._previous_dt, self._moment_end = None, 0.0, None  # adapter.input_values
         adapter.register_parameters(self, SHIP_PARAMETERS)
         self.tank_moment = 0.0
         self.register_variable(self.API.variable(
@@ -42,6 +44,7 @@ class ShipRollModel:
         from scene import motion_from_dict, ship_from_dict
         from scene.fields import Section
 
+        adapter.check_input_mode(self)
         p = adapter.parameter_values(self, SHIP_PARAMETERS)
         spec = ship_from_dict({
             "roll_inertia": p["roll_inertia"], "roll_damping": p["roll_damping"],
@@ -61,12 +64,15 @@ class ShipRollModel:
         return RollState(self._ship, self._t, self._phi, self._rate)
 
     def _publish(self):
-        for name, value in zip(KINEMATICS, self._roll().kinematics(self.tank_moment)):
+        moment = self.tank_moment if self._moment_end is None else self._moment_end
+        for name, value in zip(KINEMATICS, self._roll().kinematics(moment)):
             setattr(self, name, float(value))
 
     def _step(self, t, dt):
         roll = self._roll()
-        if not roll.advance(dt, self.tank_moment):
+        (moment,), end = adapter.input_values(self, ("tank_moment",), dt)
+        self._moment_end = None if end is None else end[0]
+        if not roll.advance(dt, moment, self._moment_end):
             adapter.log_error(self, f"the roll diverged in the step from t = {t:g} s")
             return False
         self._t, self._phi, self._rate = roll.t, roll.phi, roll.rate

@@ -26,7 +26,7 @@ class SPHSloshingModel:
     """2D delta-SPH sloshing solver (Antuono et al., eq. II.1)"""
 
     PARAMETERS = SPH_PARAMETERS
-    STATE_ATTRS = ("_refusal", "_initialized", "_warned", "_next_snapshot", "_snapshots", "_reflections")
+    STATE_ATTRS = ("_refusal", "_initialized", "_warned", "_previous", "_previous_dt", "_next_snapshot", "_snapshots", "_reflections")
 
     def __init__(self, **kwargs):
         super().__init__(**kwargs)
@@ -39,6 +39,7 @@ class SPHSloshingModel:
         from scene import SceneError, sph_from_dict
         from sph_core import SPHConfig, SPHSolver
 
+        adapter.check_input_mode(self)
         p = adapter.parameter_values(self, SPH_PARAMETERS)
         tank, fluid = adapter.tank_and_fluid(p)
         block = [p["block_width"], p["block_height"]] if p["block_width"] > 0 else []
@@ -65,7 +66,7 @@ class SPHSloshingModel:
         from sph_core.config import MACH_MAX
 
         s = self._solver
-        adapter.publish_loads(self, s.loads())  # first: its stages serve the probes too
+        adapter.publish_loads(self, s.loads(), s.kin[8])  # first: its stages serve the probes too
         adapter.publish_elevations(self, s.elevations())
         d = s.diagnostics()
         self.particles, self.time_step, self.steps = float(d["particles"]), d["dt"], float(d["steps"])
@@ -93,7 +94,7 @@ class SPHSloshingModel:
         if not adapter.inputs_usable(self, t):
             return False
         try:
-            self._solver.advance(t, dt, [getattr(self, n) for n in KINEMATICS])
+            self._solver.advance(t, dt, *adapter.input_values(self, KINEMATICS, dt))
         except SPHFailure as exc:
             self.valid = False
             adapter.refuse(self, f"the SPH run failed: {exc}")

@@ -14,7 +14,7 @@ from pathlib import Path
 from xml.dom import minidom
 from xml.etree import ElementTree as ET
 
-from fmus.master import connections, instances
+from fmus.master import connections, instances, jacobi
 from fmus.parameters import KINEMATICS, LOAD_OUTPUTS, PROBE_OUTPUTS, fmi_type
 
 NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",
@@ -47,7 +47,7 @@ def _parameter_set(component, name: str, values: dict) -> None:
 def system_structure(scene, parameter_set: str = "") -> str:
     """The SystemStructure.ssd text of the scene; parameter_set names the
     parameter set (default: the scene's name)."""
-    units = instances(scene)
+    units = instances(jacobi(scene))
     root = ET.Element(_q("ssd:SystemStructureDescription"), version="1.0", name=scene.name)
     system = ET.SubElement(root, _q("ssd:System"), name=scene.name,
                            description=f"scene {scene.name}, solvers {', '.join(scene.run.solvers) or 'none'}: "

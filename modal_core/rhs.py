@@ -122,8 +122,12 @@ def rk4_step(y, dt, F1a, F2a, F1b, F2b, F1c, F2c, h, mk, M, inv_inertia, beta, s
 
 
 @nb.njit(cache=True, nogil=True)
-def advance_held(y, dt, nsub, F1, F2, h, mk, M, inv_inertia, beta, scratch, fw):
-    """nsub RK4 steps of dt/nsub with the forcing held at (F1, F2)."""
+def advance_linear(y, dt, nsub, F1, F2, F1e, F2e, h, mk, M, inv_inertia, beta, scratch, fw):
+    """nsub RK4 steps of dt/nsub with the forcing linear in time from (F1, F2)
+    at the start to (F1e, F2e) at the end; held when both are the same (then
+    bit for bit the held forcing: F + 0 s = F)."""
     d = dt / nsub
-    for _ in range(nsub):
-        rk4_step(y, d, F1, F2, F1, F2, F1, F2, h, mk, M, inv_inertia, beta, scratch, fw)
+    for i in range(nsub):
+        sa, sb, sc = i / nsub, (i + 0.5) / nsub, (i + 1.0) / nsub
+        rk4_step(y, d, F1 + (F1e - F1) * sa, F2 + (F2e - F2) * sa, F1 + (F1e - F1) * sb, F2 + (F2e - F2) * sb,
+                 F1 + (F1e - F1) * sc, F2 + (F2e - F2) * sc, h, mk, M, inv_inertia, beta, scratch, fw)

@@ -1,9 +1,10 @@
 """Time integration of the modal system.
 
 `ModalSolver.advance(t, dt, kin)` is the co-simulation entry: the forcing of
-DESIGN section 3 is computed from the kinematics at t and held over [t, t+dt],
-which is sub-stepped by classical RK4 (4th order in the solver step, 1st order
-in dt through the held input). `solve_reference` integrates the same ODEs with
+DESIGN section 3 is computed from the kinematics at t and held over [t, t+dt]
+(1st order in dt through the held input), or linear in time to the forcing of
+the kinematics at t + dt (2nd order), sub-stepped by classical RK4 (4th order
+in the solver step). `solve_reference` integrates the same ODEs with
 scipy's DOP853 and the exact forcing F(t), for verification."""
 
 import numpy as np
@@ -13,7 +14,7 @@ from motion import Motion, body_force_at_axis
 from modal_core.coefficients import ModalCoefficients
 from modal_core.config import ModalConfig
 from modal_core.observe import Validity, elevation, liquid_loads, validity_code
-from modal_core.rhs import advance_held, rhs, sums_work
+from modal_core.rhs import advance_linear, rhs, sums_work
 
 
 class ModalSolver:
@@ -43,16 +44,19 @@ class ModalSolver:
         """(F1, F2) at the roll axis for the 9 kinematics (DESIGN section 3)."""
         return body_force_at_axis(np.asarray(kin, dtype=float), self.config.g)
 
-    def advance(self, t: float, dt: float, kin) -> None:
-        """Advance from t to t + dt with the forcing of kin (at t) held."""
+    def advance(self, t: float, dt: float, kin, kin_end=None) -> None:
+        """Advance from t to t + dt with the forcing of kin held, or, given the
+        kinematics kin_end at t + dt, linear in time from kin's to kin_end's
+        (second order in dt, fmus.adapter.input_kinematics)."""
         F1, F2 = self.forcing(kin)
+        F1e, F2e = (F1, F2) if kin_end is None else self.forcing(kin_end)
         nsub = max(1, int(np.ceil(dt / self.dt_solver - 1e-9)))
         c = self.coefs
-        advance_held(self.y, dt, nsub, F1, F2, self.config.depth, c.mk, c.M,
-                     c.inv_inertia, c.beta, self._scratch, self._fw)
+        advance_linear(self.y, dt, nsub, F1, F2, F1e, F2e, self.config.depth, c.mk, c.M,
+                       c.inv_inertia, c.beta, self._scratch, self._fw)
         self.t = t + dt
-        self.F = (F1, F2)
-        self.roll_acc = float(kin[8])
+        self.F = (F1e, F2e)
+        self.roll_acc = float((kin if kin_end is None else kin_end)[8])
 
     def state(self) -> dict:
         """Everything advance() depends on or changes, as copies (for FMU state)."""

@@ -52,19 +52,22 @@ class RollState:
     def __init__(self, ship: RollShip, t=0.0, phi=0.0, rate=0.0):
         self.ship, self.t, self.phi, self.rate = ship, float(t), float(phi), float(rate)
 
-    def advance(self, dt: float, tank_moment: float) -> bool:
-        """RK4 from t to t + dt in equal sub-steps; False (state unchanged) if it diverged."""
+    def advance(self, dt: float, tank_moment: float, moment_end=None) -> bool:
+        """RK4 from t to t + dt in equal sub-steps, the tank moment held, or
+        linear in time to moment_end at t + dt; False (state unchanged) if it diverged."""
         a, n = self.ship.acceleration, self.ship.substeps(dt)
         h, phi, rate = dt / n, self.phi, self.rate
+        slope = 0.0 if moment_end is None else (moment_end - tank_moment) / dt
         for i in range(n):
             ti = self.t + i * h
-            k1p, k1v = rate, a(ti, phi, rate, tank_moment)
+            m0, m1, m2 = (tank_moment + slope * (ti + s - self.t) for s in (0.0, 0.5 * h, h))
+            k1p, k1v = rate, a(ti, phi, rate, m0)
             k2p = rate + 0.5 * h * k1v
-            k2v = a(ti + 0.5 * h, phi + 0.5 * h * k1p, k2p, tank_moment)
+            k2v = a(ti + 0.5 * h, phi + 0.5 * h * k1p, k2p, m1)
             k3p = rate + 0.5 * h * k2v
-            k3v = a(ti + 0.5 * h, phi + 0.5 * h * k2p, k3p, tank_moment)
+            k3v = a(ti + 0.5 * h, phi + 0.5 * h * k2p, k3p, m1)
             k4p = rate + h * k3v
-            k4v = a(ti + h, phi + h * k3p, k4p, tank_moment)
+            k4v = a(ti + h, phi + h * k3p, k4p, m2)
             phi += h / 6 * (k1p + 2 * k2p + 2 * k3p + k4p)
             rate += h / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
         if not (math.isfinite(phi) and math.isfinite(rate)):

@@ -14,6 +14,7 @@ G = 9.81  # m/s^2, DESIGN section 1
 SOLVERS = ("modal", "sph")
 WALLS = ("ghosts", "mirror")  # SPH wall treatments (sph_core.boundary, sph_core.mirror)
 COUPLINGS = ("gauss-seidel", "jacobi")
+INPUTS = ("hold", "linear")  # inputs over a communication step: held (1st order) or linear in time (2nd)
 FMI_VERSIONS = (2, 3)  # FMI 2.0 (pythonfmu) or 3.0 (pythonfmu3) FMUs
 ON_INVALID = ("stop", "mask", "continue")  # what the master does when a solver's `valid` goes false
 SUMS = ("auto", "direct", "fft")  # quadratic sums of the modal system (modal_core.rhs.sums_work)
@@ -82,6 +83,7 @@ class RunSpec:
     checkpoint_interval: float = 10.0  # [s] of simulated time between checkpoints; 0: only when interrupted
     on_invalid: str = "stop"          # or "mask", "continue" (fmus/master.py)
     fmi: int = 2                      # FMI version of the FMUs a run builds: 2 or 3 (fmus/build.py)
+    inputs: str = "hold"              # "hold" or "linear" (fmus.adapter.input_values)
 
 
 @dataclass(frozen=True)

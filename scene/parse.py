@@ -9,7 +9,7 @@ from importlib import resources
 from pathlib import Path
 
 from scene.fields import Section, SceneError
-from scene.model import (BUILTIN, COUPLINGS, G, ON_INVALID, SHIP_COUPLINGS, SOLVERS, SUMS, WALLS, Dof, Fluid,
+from scene.model import (BUILTIN, COUPLINGS, G, INPUTS, ON_INVALID, SHIP_COUPLINGS, SOLVERS, SUMS, WALLS, Dof, Fluid,
                          ModalSpec, MotionSpec, RunSpec, Scene, ShipSpec, SphSpec, Tank, first_natural_frequency)
 
 
@@ -100,12 +100,19 @@ def ship_from_dict(d) -> ShipSpec:
     return ShipSpec(inertia, damping, stiffness, axis, wave, coupling)
 
 
+SPH_INERTIA_RATIO = 0.5  # largest I_l/I where the ship-SPH exchange holds (benchmarks/ship_coupling.py, docs/ship.md)
+
+
 def check_ship(ship: ShipSpec, motion: MotionSpec, solvers, tank: Tank, fluid: Fluid) -> None:
     """What a scene with [ship] may not hold: a prescribed roll (or a motion
     table, which prescribes it), more than one solver (each needs its own
-    ship), or a liquid whose heeling stiffness c_l (motion.still_liquid)
-    reaches the ship's: the ship would capsize statically."""
-    from motion.still_liquid import liquid_roll_stiffness
+    ship), an SPH liquid of more than SPH_INERTIA_RATIO times the ship's roll
+    inertia (the weakly compressible liquid's inertial reaction arrives
+    through its sound speed, over ~h/c0, so no held exchange is exact;
+    beyond the ratio the roll errs by more than 5% or grows: measured), or a liquid
+    whose heeling stiffness c_l (motion.still_liquid) reaches the ship's:
+    the ship would capsize statically."""
+    from motion.still_liquid import liquid_roll_inertia, liquid_roll_stiffness
 
     if motion.roll is not None:
         raise SceneError("motion.roll", "a scene with [ship] computes the roll (ShipRoll): "
@@ -116,6 +123,13 @@ def check_ship(ship: ShipSpec, motion: MotionSpec, solvers, tank: Tank, fluid: F
     if len(solvers) > 1:
         raise SceneError("run.solvers", f"with [ship] at most one solver (each solver needs its own ship; "
                          f"run them one after the other), got {list(solvers)!r}")
+    if "sph" in solvers:
+        i_l = liquid_roll_inertia(tank.length, tank.breadth, fluid.depth, fluid.density, ship.roll_axis)
+        if i_l > SPH_INERTIA_RATIO * ship.roll_inertia:
+            raise SceneError("ship.roll_inertia", f"= {ship.roll_inertia:g} kg m^2 is below 1/{SPH_INERTIA_RATIO:g} "
+                             f"of the liquid's roll inertia I_l = {i_l:.6g} kg m^2: with the SPH tank the exchange "
+                             f"holds up to I_l/I = {SPH_INERTIA_RATIO:g} (measured, docs/ship.md); allowed: "
+                             f"[{i_l / SPH_INERTIA_RATIO:.6g}, inf) kg m^2, or the modal tank")
     if solvers:
         c_l = liquid_roll_stiffness(tank.length, tank.breadth, fluid.depth, fluid.density, ship.roll_axis, G)
         if ship.roll_stiffness <= c_l:
@@ -194,6 +208,9 @@ def scene_from_dict(raw: dict, base_dir=".") -> Scene:
     if on_invalid not in ON_INVALID:
         raise SceneError("run.on_invalid", f"must be one of {list(ON_INVALID)}, got {on_invalid!r}")
     fmi = rs.integer("fmi", 2, lo=2, hi=3)
+    inputs = rs.text("inputs", "hold")
+    if inputs not in INPUTS:
+        raise SceneError("run.inputs", f"must be one of {list(INPUTS)}, got {inputs!r}")
     rs.finish()
 
     modal = modal_from_dict(top.sub("modal") or Section({}, "modal"))
@@ -209,7 +226,7 @@ def scene_from_dict(raw: dict, base_dir=".") -> Scene:
     out.finish()
     top.finish()
 
-    run = RunSpec(t_end, comm, tuple(solvers), coupling, checkpoint_interval, on_invalid, fmi)
+    run = RunSpec(t_end, comm, tuple(solvers), coupling, checkpoint_interval, on_invalid, fmi, inputs)
     scene = Scene(name, tank, fluid, motion, run, modal, sph, tuple(float(p) for p in probes), plots, str(base_dir),
                   ship)
     if motion.table is not None:

@@ -41,9 +41,10 @@ def _scene(args):
 
     overrides = list(getattr(args, "set", None) or [])
     if getattr(args, "solvers", None):
-        names = args.solvers.split(",")
+        names = [] if args.solvers == "none" else args.solvers.split(",")  # none: a ship alone
         for n in names:
-            _allowed("--solvers", n, n in SOLVERS, f"a comma-separated list of {', '.join(SOLVERS)}")
+            _allowed("--solvers", n, n in SOLVERS,
+                     f"a comma-separated list of {', '.join(SOLVERS)} (or none, with [ship])")
         _allowed("--solvers", args.solvers, len(set(names)) == len(names), "distinct names")
         overrides.append("run.solvers=" + json.dumps(names))
     if getattr(args, "coupling", None):
@@ -216,7 +217,8 @@ def cmd_osp(args):
 
         steps = int(round(scene.run.t_end / scene.run.comm_step))
         t0 = time.perf_counter()
-        res = run_osp(xml, steps, {s: list(PROBE_OUTPUTS) for s in scene.run.solvers})
+        res = run_osp(xml, steps, {**{s: list(PROBE_OUTPUTS) for s in scene.run.solvers},
+                                   **({"ship": ["roll", "tank_moment"]} if scene.ship else {})})
         with open(out / "libcosim_signals.csv", "w", newline="") as f:
             w = csv.writer(f)
             w.writerow(list(res))
@@ -327,7 +329,7 @@ def build_parser():
     q.set_defaults(fn=cmd_build)
     q = sub.add_parser("run", help="co-simulate a scene through the FMUs")
     scene_args(q)
-    q.add_argument("--solvers", help="comma-separated, e.g. modal,sph")
+    q.add_argument("--solvers", help="comma-separated, e.g. modal,sph; none: the ship alone (a scene with [ship])")
     q.add_argument("--t-end", type=float)
     q.add_argument("--out", help="folder (default: out/<scene name>)")
     q.add_argument("--force", action="store_true", help="start over in a folder that holds an interrupted run")
@@ -340,14 +342,14 @@ def build_parser():
     q.set_defaults(fn=cmd_run)
     q = sub.add_parser("osp", help="FMUs and OspSystemStructure.xml for libcosim / OSP hosts")
     scene_args(q)
-    q.add_argument("--solvers", help="comma-separated, e.g. modal,sph")
+    q.add_argument("--solvers", help="comma-separated, e.g. modal,sph; none: the ship alone (a scene with [ship])")
     q.add_argument("--t-end", type=float)
     q.add_argument("--out", help="folder (default: out/<scene name>-osp)")
     q.add_argument("--run", action="store_true", help="also run it in libcosim (needs libcosimpy)")
     q.set_defaults(fn=cmd_osp)
     q = sub.add_parser("ssp", help="an SSP 1.0 archive of a scene for C++ hosts (ecos)")
     scene_args(q)
-    q.add_argument("--solvers", help="comma-separated, e.g. modal,sph")
+    q.add_argument("--solvers", help="comma-separated, e.g. modal,sph; none: the ship alone (a scene with [ship])")
     q.add_argument("--t-end", type=float)
     q.add_argument("--out", help="folder (default: out/<scene name>-ssp)")
     q.set_defaults(fn=cmd_ssp)

@@ -211,12 +211,15 @@ class SPHSolver:
         return c.breadth * power(self.mass, s, self.FX, self.FY)
 
     # --- time stepping ---------------------------------------------------
-    def advance(self, t: float, dt: float, kin) -> None:
-        """Advance from t to t + dt with the kinematics kin (at t) held, in RK4
-        steps each sized at its start by the state (timestep.stable_step) and
-        shortened so that the interval is divided evenly: the last one ends
-        exactly on t + dt. Raises SPHFailure (state kept)."""
-        self.kin[:] = kin
+    def advance(self, t: float, dt: float, kin, kin_end=None) -> None:
+        """Advance from t to t + dt with the kinematics kin (at t) held, or,
+        given kin_end at t + dt, linear in time between them (taken at each SPH
+        step's start), in RK4 steps each sized at its start by the state
+        (timestep.stable_step) and shortened so that the interval is divided
+        evenly: the last one ends exactly on t + dt. Raises SPHFailure (state kept)."""
+        kin_start = np.array(kin, dtype=float)
+        ramp = None if kin_end is None else np.asarray(kin_end, dtype=float) - kin_start
+        self.kin[:] = kin_start
         self._set_wall_force()
         c = self.cfg
         done = 0.0
@@ -236,6 +239,9 @@ class SPHSolver:
             return remaining if last else remaining / n
 
         while not last:
+            if ramp is not None and done > 0.0:
+                self.kin[:] = kin_start + ramp * (done / dt)
+                self._set_wall_force()
             h, work = self.rk.step(self.S, 0.0, self.rhs, size)
             if c.shifting:
                 apply_shift(self.S, self.DRX, self.DRY, self.GX, self.GY)
@@ -251,6 +257,9 @@ class SPHSolver:
                          f"; first particle {first} at ({self.S[0, first]:.5g}, {self.S[1, first]:.5g}) m")
                 raise SPHFailure(f"at t = {self.t:.6g} s: {outside} particle(s) outside the tank, "
                                  f"{bad} non-finite value(s){where}")
+        if ramp is not None:
+            self.kin[:] = kin_start + ramp  # the loads and probes at t + dt see its kinematics
+            self._set_wall_force()
         self.t = t + dt
 
     def state(self) -> dict:

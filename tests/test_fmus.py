@@ -110,10 +110,14 @@ def test_jacobi_is_gauss_seidel_one_step_later(fmus):
     assert np.abs(d).max() > 1e-4 and shifted < 1e-12
 
 
-def test_communication_step_converges_at_first_order(fmus):
+@pytest.mark.parametrize("inputs, coupling, order", [("hold", "gauss-seidel", 0.9), ("linear", "gauss-seidel", 1.8),
+                                                      ("linear", "jacobi", 1.8)])
+def test_communication_step_converges_at_its_order(fmus, inputs, coupling, order):
     """Inputs held over a communication step H (zero-order hold) make the error
-    O(H); against DOP853 with the exact forcing, over four halvings the
-    observed order must be >= 0.9."""
+    O(H); linear in time between (Gauss-Seidel) or through (Jacobi) the last two
+    communication points, O(H^2). Against DOP853 with the exact forcing, over
+    four halvings the observed order must be >= 0.9 and >= 1.8 (measured:
+    1.07, 1.04, 1.02 held; 1.98, 1.99, 2.00 and 1.99, 2.00, 2.00 linear)."""
     base = ["run.t_end=4.0", "modal.dt=0.0025", "modal.modes=16", "motion.sway.omega_ratio=0.9"]
     scene = load_scene("lr1", base)
     from motion import Motion
@@ -124,11 +128,12 @@ def test_communication_step_converges_at_first_order(fmus):
     errs = []
     steps = (0.08, 0.04, 0.02, 0.01)
     for H in steps:
-        r = cosimulate(load_scene("lr1", base + [f"run.comm_step={H}"]), fmus)
+        r = cosimulate(load_scene("lr1", base + [f"run.comm_step={H}", f"run.inputs='{inputs}'",
+                                                 f"run.coupling='{coupling}'"]), fmus)
         errs.append(abs(r.signal("modal.eta_095")[-1] - ref_eta))
     orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
-    print("MEASURED comm-step errors", dict(zip(steps, errs)), "orders", orders)
-    assert np.all(orders > 0.9)
+    print(f"MEASURED comm-step errors ({inputs}, {coupling})", dict(zip(steps, errs)), "orders", orders)
+    assert np.all(orders > order)
 
 
 def test_master_keeps_what_it_computed_when_a_step_is_refused(fmus, tmp_path):

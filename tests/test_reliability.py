@@ -27,12 +27,29 @@ def read_csv(path):
     return header, np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
 
 
-def test_shipped_osp_example_is_what_slosh_osp_writes():
+@pytest.mark.parametrize("example, scene", [("lr1_osp", ("lr1", ["run.solvers=['modal', 'sph']"])),
+                                            ("antiroll_osp", ("antiroll", []))])
+def test_shipped_osp_example_is_what_slosh_osp_writes(example, scene):
     from fmus.osp import system_structure
 
-    scene = load_scene("lr1", ["run.solvers=['modal', 'sph']"])
-    shipped = (ROOT / "examples" / "lr1_osp" / "OspSystemStructure.xml").read_text()
-    assert shipped == system_structure(scene)
+    shipped = (ROOT / "examples" / example / "OspSystemStructure.xml").read_text()
+    assert shipped == system_structure(load_scene(*scene))
+
+
+def test_libcosim_runs_the_ship_tank_loop_like_the_master_in_jacobi_order(tmp_path):
+    """antiroll (ShipRoll <-> ModalSloshing, 5 s, 500 steps) in libcosim from the
+    OSP system structure against `slosh run --coupling jacobi`: the same roll
+    to 1e-12 rad (the same arithmetic; time points in integer nanoseconds)."""
+    pytest.importorskip("libcosimpy")
+    args = ["antiroll", "--t-end", "5.0", "--set", "output.plots=false"]
+    assert main(["osp", *args, "--out", str(tmp_path / "osp"), "--run"]) == 0
+    assert main(["run", *args, "--coupling", "jacobi", "--out", str(tmp_path / "run")]) == 0
+    hc, cosim = read_csv(tmp_path / "osp" / "libcosim_signals.csv")
+    hm, master = read_csv(tmp_path / "run" / "signals.csv")
+    a, b = cosim[:, hc.index("ship.roll")], master[:, hm.index("ship.roll")]
+    print(f"MEASURED libcosim vs master (jacobi), ship roll: max|d| = {np.abs(a - b).max():.3g} rad "
+          f"of {np.abs(b).max():.3g} rad")
+    assert a.shape == b.shape == (501,) and np.abs(b).max() > 1e-4 and np.abs(a - b).max() < 1e-12
 
 
 def test_libcosim_runs_the_three_fmus_like_the_master_in_jacobi_order(tmp_path):

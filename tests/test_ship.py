@@ -172,3 +172,53 @@ def test_the_split_exchange_is_stable_where_the_whole_moment_is_not(ratio):
         assert peaks["whole"][-1] == pytest.approx(peaks["split"][-1], rel=0.05)
     else:
         assert not np.all(np.isfinite(peaks["whole"])) or peaks["whole"][-1] > 100 * peaks["split"][-1]
+
+
+def test_the_sph_tank_refuses_a_liquid_heavier_than_half_the_ship():
+    """I_l/I > 0.5 with SPH: the roll errs by more than 5% or grows (docs/ship.md); the modal tank takes any ratio."""
+    i_l = liquid_roll_inertia(**load_scene("antiroll").liquid)
+    light = [f"ship.roll_inertia={1.9 * i_l!r}", "ship.roll_stiffness=400.0"]
+    with pytest.raises(SceneError, match=r"ship.roll_inertia: .* holds up to I_l/I = 0.5"):
+        load_scene("antiroll", light + ["run.solvers=['sph']"])
+    assert load_scene("antiroll", light).ship.roll_inertia == pytest.approx(1.9 * i_l)
+    assert load_scene("antiroll", [f"ship.roll_inertia={2.1 * i_l!r}", "ship.roll_stiffness=400.0",
+                                   "run.solvers=['sph']"]).run.solvers == ("sph",)
+
+
+@pytest.mark.integration
+@pytest.mark.parametrize("inputs, coupling, order", [("hold", "jacobi", 0.9), ("linear", "gauss-seidel", 1.8),
+                                                      ("linear", "jacobi", 1.8)])
+def test_the_ship_loop_converges_at_its_order(fmus, inputs, coupling, order):
+    """ShipRoll and the modal tank through the FMUs, antiroll over 8 s, roll at
+    8 s against a run at 0.000625 s (linear, Gauss-Seidel), over four
+    halvings of the step from 0.08 s. Measured: held Jacobi 1.06, 1.03, 1.02;
+    linear 2.02, 2.02, 2.01 (Gauss-Seidel) and 2.01 (Jacobi). Held
+    Gauss-Seidel is second order here too (2.00, 2.00, 1.98): the ship lags by
+    the step it holds the moment, the tank leads by the step it holds the
+    roll, and the two half-step shifts cancel."""
+    from fmus.master import cosimulate
+
+    base = ["run.t_end=8.0", "motion.ramp.duration=2.0"]
+    ref = cosimulate(load_scene("antiroll", base + ["run.comm_step=0.000625", "run.inputs='linear'"]),
+                     fmus).signal("ship.roll")[-1]
+    steps = (0.08, 0.04, 0.02, 0.01)
+    errs = [abs(cosimulate(load_scene("antiroll", base + [f"run.comm_step={h}", f"run.inputs='{inputs}'",
+                                                           f"run.coupling='{coupling}'"]), fmus).signal("ship.roll")[-1]
+                - ref) for h in steps]
+    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    print(f"MEASURED ship loop ({inputs}, {coupling}) errors", dict(zip(steps, errs)), "orders", orders)
+    assert np.all(orders > order)
+
+
+def test_the_in_process_loop_follows_linear_inputs_as_the_master(fmus):
+    """run.inputs = 'linear' under Gauss-Seidel: fmus.ship_loop = the FMUs, to round-off."""
+    from fmus.master import cosimulate
+
+    scene = load_scene("antiroll", ["run.t_end=10.0", "run.inputs='linear'"])
+    res = cosimulate(scene, fmus)
+    loop, dt = ShipLoop(scene, roll_ship(scene)), scene.run.comm_step
+    roll = [0.0]
+    for k in range(len(res.time) - 1):
+        loop.step(k * dt, dt)
+        roll.append(loop.ship.phi)
+    assert np.max(np.abs(res.signal("ship.roll") - roll)) < 1e-12 < np.max(np.abs(roll))

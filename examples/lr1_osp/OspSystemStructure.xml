@@ -53,6 +53,9 @@
     </Simulator>
     <Simulator name="modal" source="fmus/ModalSloshing.fmu" stepSize="0.01">
       <InitialValues>
+        <InitialValue variable="input_mode">
+          <String value="hold"/>
+        </InitialValue>
         <InitialValue variable="tank_length">
           <Real value="1.175"/>
         </InitialValue>
@@ -90,6 +93,9 @@
     </Simulator>
     <Simulator name="sph" source="fmus/SPHSloshing.fmu" stepSize="0.01">
       <InitialValues>
+        <InitialValue variable="input_mode">
+          <String value="hold"/>
+        </InitialValue>
         <InitialValue variable="tank_length">
           <Real value="1.175"/>
         </InitialValue>
