@@ -55,15 +55,11 @@ def plot_run(scene, result, out_dir) -> list:
     motion = [panel for panel in motion if panel[1]]  # the ship computes the roll: roll and tank_moment from it
     loads = [(f"{q} [{unit}]", [(s, valid(s, q)) for s in solvers])
              for q, unit in (("force_x", "N"), ("force_y", "N"), ("moment", "N m"))]
-    moved = _panels(t, motion, f"{who}: tank motion" + (" (ship roll)" if scene.ship else ""), out_dir / "motion.png")
-    if not solvers:  # a ship alone: no liquid
-        return [moved]
-    return [
-        _panels(t, probes, f"{who}: free-surface elevation at the probes (h = {h:g} m)",
-                out_dir / "probes.png", marks),
-        moved,
-        _panels(t, loads, f"{who}: liquid loads on the tank (tank axes)", out_dir / "loads.png", marks),
-    ]
+    figures = [(probes, f"{who}: free-surface elevation at the probes (h = {h:g} m)", "probes.png", marks),
+               (motion, f"{who}: tank motion" + (" (ship roll)" if scene.ship else ""), "motion.png", ()),
+               (loads, f"{who}: liquid loads on the tank (tank axes)", "loads.png", marks)]
+    return [_panels(t, panels, title, out_dir / name, m) for panels, title, name, m in figures
+            if solvers or name == "motion.png"]  # a ship alone: no liquid
 
 
 def draw_rao(ax, rows, column, depth, label, marker="o", ls="-"):

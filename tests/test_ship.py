@@ -185,10 +185,22 @@ def test_the_sph_tank_refuses_a_liquid_heavier_than_half_the_ship():
                                    "run.solvers=['sph']"]).run.solvers == ("sph",)
 
 
+ORDER_RUN = ["run.t_end=8.0", "motion.ramp.duration=2.0"]
+
+
+@pytest.fixture(scope="module")
+def fine_roll(fmus):
+    """The roll at 8 s of antiroll at 0.000625 s (linear, Gauss-Seidel): the convergence reference."""
+    from fmus.master import cosimulate
+
+    return cosimulate(load_scene("antiroll", ORDER_RUN + ["run.comm_step=0.000625", "run.inputs='linear'"]),
+                      fmus).signal("ship.roll")[-1]
+
+
 @pytest.mark.integration
 @pytest.mark.parametrize("inputs, coupling, order", [("hold", "jacobi", 0.9), ("linear", "gauss-seidel", 1.8),
                                                       ("linear", "jacobi", 1.8)])
-def test_the_ship_loop_converges_at_its_order(fmus, inputs, coupling, order):
+def test_the_ship_loop_converges_at_its_order(fmus, fine_roll, inputs, coupling, order):
     """ShipRoll and the modal tank through the FMUs, antiroll over 8 s, roll at
     8 s against a run at 0.000625 s (linear, Gauss-Seidel), over four
     halvings of the step from 0.08 s. Measured: held Jacobi 1.06, 1.03, 1.02;
@@ -198,11 +210,8 @@ def test_the_ship_loop_converges_at_its_order(fmus, inputs, coupling, order):
     roll, and the two half-step shifts cancel."""
     from fmus.master import cosimulate
 
-    base = ["run.t_end=8.0", "motion.ramp.duration=2.0"]
-    ref = cosimulate(load_scene("antiroll", base + ["run.comm_step=0.000625", "run.inputs='linear'"]),
-                     fmus).signal("ship.roll")[-1]
-    steps = (0.08, 0.04, 0.02, 0.01)
-    errs = [abs(cosimulate(load_scene("antiroll", base + [f"run.comm_step={h}", f"run.inputs='{inputs}'",
+    ref, steps = fine_roll, (0.08, 0.04, 0.02, 0.01)
+    errs = [abs(cosimulate(load_scene("antiroll", ORDER_RUN + [f"run.comm_step={h}", f"run.inputs='{inputs}'",
                                                            f"run.coupling='{coupling}'"]), fmus).signal("ship.roll")[-1]
                 - ref) for h in steps]
     orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))

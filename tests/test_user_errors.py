@@ -19,7 +19,7 @@ ROWS = [
     (["run", "lr1", "--t-end", "x"],
      "slosh run: argument --t-end: invalid float value: 'x' (see slosh run --help)"),
     (["run", "lr1", "--solvers", "modal,fem"],
-     "--solvers: = 'fem' is out of range: allowed a comma-separated list of modal, sph"),
+     "--solvers: = 'fem' is out of range: allowed a comma-separated list of modal, sph (or none, with [ship])"),
     (["run", "lr1", "--solvers", "sph,sph"], "--solvers: = 'sph,sph' is out of range: allowed distinct names"),
     (["run", "lr1", "--coupling", "serial"],
      "slosh run: argument --coupling: invalid choice: 'serial' (choose from 'gauss-seidel', 'jacobi') "
@@ -50,7 +50,7 @@ ROWS = [
      "--scheduler: = 'cloud' is out of range: allowed 'local', 'serial' or a Dask scheduler address such as "
      "tcp://host:8786"),
     ([*RAO, "--solver", "fem"],
-     "slosh rao: argument --solver: invalid choice: 'fem' (choose from 'modal', 'sph') (see slosh rao --help)"),
+     "slosh rao: argument --solver: invalid choice: 'fem' (choose from 'modal', 'sph', 'none') (see slosh rao --help)"),
     ([*RAO, "--direction", "sideways"], None),
     (["reproduce", "--scheduler", "x"],
      "--scheduler: = 'x' is out of range: allowed 'local', 'serial' or a Dask scheduler address such as "
