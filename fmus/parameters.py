@@ -175,11 +175,14 @@ def ship_values(scene: Scene) -> dict:
 
 
 def default_values() -> dict:
-    """Start values of every FMU parameter: those the master sets for the default scene."""
+    """Start values of every FMU parameter: those the master sets for the
+    default scene under Jacobi coupling, the order of fixed-step hosts (fmpy's
+    SSP runner, libcosim, ecos)."""
     from scene import load_scene
 
     scene = load_scene(DEFAULT_SCENE)
-    return {**motion_values(scene), **modal_values(scene), **sph_values(scene), **default_ship(scene.omega_r)}
+    return {**motion_values(scene), **modal_values(scene), **sph_values(scene), **default_ship(scene.omega_r),
+            "input_mode": "extrapolate"}  # right in a host that steps every FMU from the last outputs (Jacobi)
 
 
 def default_ship(omega_n: float) -> dict:
@@ -188,8 +191,8 @@ def default_ship(omega_n: float) -> dict:
     default scene's first sloshing frequency), 5% of critical damping, and a
     wave moment of 0.05 N m at omega_n."""
     return {"roll_inertia": 1.0, "roll_damping": 2 * 0.05 * omega_n, "roll_stiffness": omega_n**2,
-            "liquid_inertia": 0.0, "wave_amplitude": 0.05, "wave_omega": omega_n, "wave_phase": 0.0,
-            "input_mode": "hold"}
+            "liquid_inertia": 0.0, "wave_amplitude": 0.05, "wave_omega": omega_n, "wave_phase": 0.0}
+
 
 
 def default_experiment():

@@ -83,7 +83,7 @@ class RunSpec:
     checkpoint_interval: float = 10.0  # [s] of simulated time between checkpoints; 0: only when interrupted
     on_invalid: str = "stop"          # or "mask", "continue" (fmus/master.py)
     fmi: int = 2                      # FMI version of the FMUs a run builds: 2 or 3 (fmus/build.py)
-    inputs: str = "hold"              # "hold" or "linear" (fmus.adapter.input_values)
+    inputs: str = "linear"            # "linear" (second order) or "hold" (fmus.adapter.input_values)
 
 
 @dataclass(frozen=True)

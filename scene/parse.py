@@ -208,7 +208,7 @@ def scene_from_dict(raw: dict, base_dir=".") -> Scene:
     if on_invalid not in ON_INVALID:
         raise SceneError("run.on_invalid", f"must be one of {list(ON_INVALID)}, got {on_invalid!r}")
     fmi = rs.integer("fmi", 2, lo=2, hi=3)
-    inputs = rs.text("inputs", "hold")
+    inputs = rs.text("inputs", "linear")
     if inputs not in INPUTS:
         raise SceneError("run.inputs", f"must be one of {list(INPUTS)}, got {inputs!r}")
     rs.finish()

@@ -21,9 +21,10 @@ def test_both_fmus_validate(fmus):
 
 def test_default_parameters_reproduce_the_default_scene(fmus):
     """TankMotion and ModalSloshing left at their start values (no parameter
-    set by the host), coupled Gauss-Seidel at the default experiment's step,
-    give `slosh run lr1` to the last bit; every Real variable with a unit
-    carries it, and the default experiment is lr1's run."""
+    set by the host), coupled in Jacobi order (a fixed-step host's) at the
+    default experiment's step, give `slosh run lr1 --coupling jacobi` to the
+    last bit; every Real variable with a unit carries it, and the default
+    experiment is lr1's run."""
     from fmpy import read_model_description
 
     from fmus.parameters import KINEMATICS
@@ -35,7 +36,7 @@ def test_default_parameters_reproduce_the_default_scene(fmus):
         ("m", "N.m", "rad/s2", "m2/s") and {u.name for u in md.unitDefinitions} >= {"m", "N", "N.m", "rad/s2"}
     ex = md.defaultExperiment
     assert (float(ex.startTime), float(ex.stopTime), float(ex.stepSize)) == (0.0, 60.0, 0.01)
-    ref = cosimulate(load_scene("lr1", ["run.t_end=3.0"]), fmus)
+    ref = cosimulate(load_scene("lr1", ["run.t_end=3.0", "run.coupling='jacobi'"]), fmus)
     mo, so = Slave(fmus["TankMotion"], "default_motion"), Slave(fmus["ModalSloshing"], "default_modal")
     mo.initialize(0.0, 3.0, {})
     so.initialize(0.0, 3.0, {})
@@ -46,8 +47,8 @@ def test_default_parameters_reproduce_the_default_scene(fmus):
         rows.append(so.get(["eta_095", "eta_099", "eta_100", "moment"]))
         if k < 300:
             h = 3.0 - k * 0.01 if k == 299 else 0.01  # the master lands the last step on t_end
+            so.set(dict(zip(KINEMATICS, mo.get(KINEMATICS))))  # Jacobi: the motion at t_k
             mo.step(k * 0.01, h)
-            so.set(dict(zip(KINEMATICS, mo.get(KINEMATICS))))
             so.step(k * 0.01, h)
     mo.close()
     so.close()
@@ -81,7 +82,7 @@ def test_fmus_equal_the_direct_solver_when_steps_coincide(fmus, coupling):
     direct route do the same arithmetic: agreement to 1e-9 m (issue tolerance).
     Gauss-Seidel holds the motion at t_k+1 over [t_k, t_k+1], Jacobi at t_k."""
     scene = load_scene("general2d", ["run.t_end=6.0", "run.comm_step=0.01", "modal.dt=0.01", "modal.modes=16",
-                                     f"run.coupling='{coupling}'"])
+                                     f"run.coupling='{coupling}'", "run.inputs='hold'"])
     r = cosimulate(scene, fmus)
     assert r.completed, r.message
     fmu = np.column_stack([r.signal(f"modal.{p}") for p in ("eta_095", "eta_099", "eta_100")])
@@ -93,21 +94,27 @@ def test_fmus_equal_the_direct_solver_when_steps_coincide(fmus, coupling):
 
 
 def test_jacobi_is_gauss_seidel_one_step_later(fmus):
-    """lr1 (modal, dt = 0.01 s, 20 s): the two couplings differ by up to
-    ~6% of the wall peak (the README's figure), and that difference is
-    exactly a one-step time shift: the motion starts at rest (ramp), so
-    Jacobi's first step is a step at rest and jacobi(t + dt) = gauss-seidel(t)
-    to round-off (1e-12 m allowed)."""
+    """lr1 (modal, dt = 0.01 s, 20 s), inputs held: the two couplings differ by
+    up to ~6% of the wall peak, and that difference is exactly a one-step time
+    shift: the motion starts at rest (ramp), so Jacobi's first step is a step
+    at rest and jacobi(t + dt) = gauss-seidel(t) to round-off (1e-12 m
+    allowed). With linear inputs (the default) the two differ by O(dt^2):
+    at least 5 times less."""
     r = {}
-    for c in ("gauss-seidel", "jacobi"):
-        r[c] = cosimulate(load_scene("lr1", ["run.t_end=20.0", f"run.coupling='{c}'"]), fmus).signal("modal.eta_100")
-    gs, jac = r["gauss-seidel"], r["jacobi"]
+    for inputs in ("hold", "linear"):
+        for c in ("gauss-seidel", "jacobi"):
+            r[inputs, c] = cosimulate(load_scene("lr1", ["run.t_end=20.0", f"run.coupling='{c}'",
+                                                         f"run.inputs='{inputs}'"]), fmus).signal("modal.eta_100")
+    gs, jac = r["hold", "gauss-seidel"], r["hold", "jacobi"]
     d = gs - jac
     shifted = np.abs(gs[:-1] - jac[1:]).max()
-    print(f"MEASURED gauss-seidel - jacobi at x/L = 1: max {np.abs(d).max():.3g} m "
+    linear = np.abs(r["linear", "gauss-seidel"] - r["linear", "jacobi"]).max()
+    print(f"MEASURED gauss-seidel - jacobi at x/L = 1, held: max {np.abs(d).max():.3g} m "
           f"({np.abs(d).max() / np.abs(gs).max():.1%} of the peak {np.abs(gs).max():.3g} m), "
-          f"RMS {np.sqrt(np.mean(d ** 2)):.3g} m; shifted by one step: {shifted:.3g} m")
+          f"RMS {np.sqrt(np.mean(d ** 2)):.3g} m; shifted by one step: {shifted:.3g} m; "
+          f"linear: max {linear:.3g} m ({linear / np.abs(gs).max():.2%})")
     assert np.abs(d).max() > 1e-4 and shifted < 1e-12
+    assert linear < np.abs(d).max() / 5
 
 
 @pytest.mark.parametrize("inputs, coupling, order", [("hold", "gauss-seidel", 0.9), ("linear", "gauss-seidel", 1.8),
@@ -159,7 +166,7 @@ def test_sph_fmu_equals_sph_core_driven_directly(fmus, tmp_path):
     from motion import Motion
 
     paths = fmus
-    scene = load_scene("lr1", ["run.t_end=0.3", "run.comm_step=0.01", "run.solvers=['sph']",
+    scene = load_scene("lr1", ["run.t_end=0.3", "run.comm_step=0.01", "run.solvers=['sph']", "run.inputs='hold'",
                                "sph.resolution=5", "sph.snapshot_interval=0.1"])
     r = cosimulate(scene, paths, snapshot_dir=tmp_path / "snaps")
     assert r.completed, r.message

@@ -73,12 +73,12 @@ def test_libcosim_runs_the_three_fmus_like_the_master_in_jacobi_order(tmp_path):
             assert np.abs(b).max() > 1e-4  # the signals move
     print(f"MEASURED libcosim vs master (jacobi) max|d eta| = {worst:.3g} m over 201 samples x 6 probes")
     assert worst < 1e-9
-    # Gauss-Seidel differs from libcosim's order by O(dt): the option matters
+    # Gauss-Seidel differs from libcosim's order by O(dt^2) with linear inputs: the option still matters
     assert main(["run", *args, "--out", str(tmp_path / "gs")]) == 0
     hg, gs = read_csv(tmp_path / "gs" / "signals.csv")
     diff = np.abs(gs[:, hg.index("modal.eta_100")] - master[:, hm.index("modal.eta_100")]).max()
     print(f"MEASURED gauss-seidel vs jacobi max|d eta_100| = {diff:.3g} m")
-    assert diff > 1e-7
+    assert diff > 1e-9
 
 
 _NAMES = itertools.count()

@@ -153,22 +153,27 @@ def test_the_energy_of_the_coupled_run_balances():
     assert abs(residual) < 0.02
 
 
-@pytest.mark.parametrize("ratio", [0.5, 2.0, 10.0])
-def test_the_split_exchange_is_stable_where_the_whole_moment_is_not(ratio):
-    """Liquid-to-ship inertia ratio I_l/I: with the whole moment exchanged the
-    held moment feeds -I_l/I of the roll acceleration back per step (unstable
-    above 1); with the frozen inertia on the ship side nothing is fed back
-    (docs/ship.md has the map through the FMUs, benchmarks/ship_coupling.py)."""
-    sets = lambda coupling: [f"ship.roll_inertia={liquid_roll_inertia(**load_scene('antiroll').liquid) / ratio!r}",
-                             "ship.roll_stiffness=400.0", "ship.roll_damping=1.0", "ship.wave_moment.amplitude=1.0",
-                             f"ship.coupling='{coupling}'", "motion.ramp.duration=1.0"]
+@pytest.mark.parametrize("ratio, inputs, whole_stable", [(0.2, "linear", True), (0.5, "linear", False),
+                                                         (0.5, "hold", True), (2.0, "hold", False),
+                                                         (10.0, "linear", False)])
+def test_the_split_exchange_is_stable_where_the_whole_moment_is_not(ratio, inputs, whole_stable):
+    """Liquid-to-ship inertia ratio r = I_l/I: with the whole moment exchanged
+    and held, the roll acceleration's error multiplies by -r per step
+    (unstable above r = 1); extrapolated (run.inputs = "linear"), the error
+    follows z^2 + 2 r z - r = 0, unstable above r = 1/3. With the frozen
+    inertia on the ship side nothing inertial is fed back, at any r (the map
+    through the FMUs: docs/ship.md, benchmarks/ship_coupling.py)."""
+    i_l = liquid_roll_inertia(**load_scene("antiroll").liquid)
     peaks = {}
     for coupling in ("split", "whole"):
-        scene = load_scene("antiroll", sets(coupling))
+        scene = load_scene("antiroll", [f"ship.roll_inertia={i_l / ratio!r}", "ship.roll_stiffness=400.0",
+                                        "ship.roll_damping=1.0", "ship.wave_moment.amplitude=1.0",
+                                        f"ship.coupling='{coupling}'", "motion.ramp.duration=1.0",
+                                        f"run.inputs='{inputs}'"])
         p = ShipPeriods(scene, scene.ship.natural_frequency, [])
         peaks[coupling] = [p.period()[0][-1, 0] for _ in range(5)]
     assert np.all(np.isfinite(peaks["split"])) and peaks["split"][-1] < 0.05
-    if ratio < 1.0:
+    if whole_stable:
         assert peaks["whole"][-1] == pytest.approx(peaks["split"][-1], rel=0.05)
     else:
         assert not np.all(np.isfinite(peaks["whole"])) or peaks["whole"][-1] > 100 * peaks["split"][-1]

@@ -35,14 +35,14 @@
           <Real value="6.0"/>
         </InitialValue>
         <InitialValue variable="input_mode">
-          <String value="hold"/>
+          <String value="extrapolate"/>
         </InitialValue>
       </InitialValues>
     </Simulator>
     <Simulator name="modal" source="fmus/ModalSloshing.fmu" stepSize="0.01">
       <InitialValues>
         <InitialValue variable="input_mode">
-          <String value="hold"/>
+          <String value="extrapolate"/>
         </InitialValue>
         <InitialValue variable="tank_length">
           <Real value="1.175"/>

@@ -54,7 +54,7 @@
     <Simulator name="modal" source="fmus/ModalSloshing.fmu" stepSize="0.01">
       <InitialValues>
         <InitialValue variable="input_mode">
-          <String value="hold"/>
+          <String value="extrapolate"/>
         </InitialValue>
         <InitialValue variable="tank_length">
           <Real value="1.175"/>
@@ -94,7 +94,7 @@
     <Simulator name="sph" source="fmus/SPHSloshing.fmu" stepSize="0.01">
       <InitialValues>
         <InitialValue variable="input_mode">
-          <String value="hold"/>
+          <String value="extrapolate"/>
         </InitialValue>
         <InitialValue variable="tank_length">
           <Real value="1.175"/>
