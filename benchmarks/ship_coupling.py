@@ -13,11 +13,12 @@ max |roll| below 10 times that of the same ship at the finest step with
 past it or a step diverges; `roll_max_ratio` is its max |roll| over the
 reference's.
 
-    python benchmarks/ship_coupling.py [--quick] [--sph]
+    python benchmarks/ship_coupling.py [--quick] [--sph] [--inputs linear|hold]
 
 --sph adds the SPH tank (h/dx = 4) at 0.01, 0.005 and 0.002 s (Gauss-Seidel),
 its roll_max_ratio against the same modal reference.
-Writes benchmarks/results/ship_coupling.json."""
+--inputs sets run.inputs (default: the scene default, linear). Writes
+benchmarks/results/ship_coupling_<inputs>.json."""
 
 import argparse
 import sys
@@ -32,7 +33,7 @@ sys.path.insert(0, str(Path(__file__).parent.parent))
 from benchmarks.common import write_results  # noqa: E402
 
 
-def scene_for(ratio, comm_step, split, coupling, solver="modal"):
+def scene_for(ratio, comm_step, split, coupling, solver="modal", inputs="linear"):
     from motion.still_liquid import liquid_roll_inertia, liquid_roll_stiffness
     from scene import load_scene
 
@@ -44,7 +45,7 @@ def scene_for(ratio, comm_step, split, coupling, solver="modal"):
             f"ship.wave_moment.amplitude={0.01 * c!r}", "ship.wave_moment.omega_ratio=1.0",
             f"ship.coupling='{'split' if split else 'whole'}'", f"run.coupling='{coupling}'",
             f"run.comm_step={comm_step!r}", "run.t_end=6.0", "motion.ramp.duration=2.0",
-            "sph.resolution=4", "run.checkpoint_interval=0"]
+            "sph.resolution=4", "run.checkpoint_interval=0", f"run.inputs='{inputs}'"]
     scene = load_scene("antiroll", sets)
     # the SPH tank past the validator's bound (scene.parse.SPH_INERTIA_RATIO) is what this measures
     return replace(scene, run=replace(scene.run, solvers=(solver,)))
@@ -76,7 +77,8 @@ class _Quiet:
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--quick", action="store_true", help="three ratios, two steps")
-    ap.add_argument("--sph", action="store_true", help="also the SPH tank at 0.01 s")
+    ap.add_argument("--sph", action="store_true", help="also the SPH tank at 0.01, 0.005 and 0.002 s")
+    ap.add_argument("--inputs", default="linear", choices=("linear", "hold"))
     args = ap.parse_args()
     from fmus.build import build_fmus
 
@@ -86,13 +88,13 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         fmus = build_fmus(tmp, ["ShipRoll", "ModalSloshing", "SPHSloshing"])
         for ratio in ratios:
-            ref = run(scene_for(ratio, steps[0], True, "gauss-seidel"), fmus)["roll_max"]
+            ref = run(scene_for(ratio, steps[0], True, "gauss-seidel", inputs=args.inputs), fmus)["roll_max"]
             cases = [(dt, split, c, "modal") for dt in steps for split in (True, False)
                      for c in ("gauss-seidel", "jacobi")]
             if args.sph:
                 cases += [(dt, split, "gauss-seidel", "sph") for dt in (0.01, 0.005, 0.002) for split in (True, False)]
             for dt, split, coupling, solver in cases:
-                r = run(scene_for(ratio, dt, split, coupling, solver), fmus)
+                r = run(scene_for(ratio, dt, split, coupling, solver, args.inputs), fmus)
                 ratio_max = r["roll_max"] / ref
                 r.update({"inertia_ratio": ratio, "comm_step": dt, "ship_coupling": "split" if split else "whole",
                           "coupling": coupling, "solver": solver, "roll_max_ratio": round(float(ratio_max), 4),
@@ -101,7 +103,8 @@ def main():
                 print(f"I_l/I = {ratio:5g}  dt = {dt:6g}  {r['ship_coupling']:5s} {coupling:12s} {solver:5s} "
                       f"{'stable' if r['stable'] else 'UNSTABLE':8s} max|roll|/ref = {ratio_max:.4g}  "
                       f"({r['wall_s']} s) {r['message']}", flush=True)
-    write_results("ship_coupling", {"rows": rows, "rule": __doc__.split("\n\n")[1]}, args.quick)
+    write_results(f"ship_coupling_{args.inputs}", {"inputs": args.inputs, "rows": rows,
+                                                   "rule": __doc__.split("\n\n")[1]}, args.quick)
 
 
 if __name__ == "__main__":

@@ -283,7 +283,7 @@ def ship_sweep_scene(scene, solver: str):
     from scene.parse import check_ship
 
     solvers = () if solver == "none" else (solver,)
-    check_ship(scene.ship, scene.motion, solvers, scene.tank, scene.fluid)
+    check_ship(scene.ship, scene.motion, solvers, scene.tank, scene.fluid, scene.run.inputs, scene.run.comm_step)
     return replace(scene, run=replace(scene.run, solvers=solvers))
 
 

@@ -100,18 +100,26 @@ def ship_from_dict(d) -> ShipSpec:
     return ShipSpec(inertia, damping, stiffness, axis, wave, coupling)
 
 
-SPH_INERTIA_RATIO = 0.5  # largest I_l/I where the ship-SPH exchange holds (benchmarks/ship_coupling.py, docs/ship.md)
+def sph_inertia_ratio(inputs: str, comm_step: float) -> float:
+    """Largest liquid-to-ship roll inertia ratio I_l/I with the SPH tank at
+    which the exchange stays within 5% of the modal tank's roll (measured,
+    benchmarks/ship_coupling.py, docs/ship.md): 0.5 with held inputs, or
+    with linear ones at communication steps up to 0.005 s; 0.1 with linear
+    inputs at longer steps (the extrapolated moment carries the SPH liquid's
+    late inertial reaction: 13-17% off at 0.5 and 0.01 s)."""
+    return 0.5 if inputs == "hold" or comm_step <= 0.005 else 0.1
 
 
-def check_ship(ship: ShipSpec, motion: MotionSpec, solvers, tank: Tank, fluid: Fluid) -> None:
+def check_ship(ship: ShipSpec, motion: MotionSpec, solvers, tank: Tank, fluid: Fluid,
+               inputs="linear", comm_step=0.01) -> None:
     """What a scene with [ship] may not hold: a prescribed roll (or a motion
     table, which prescribes it), more than one solver (each needs its own
-    ship), an SPH liquid of more than SPH_INERTIA_RATIO times the ship's roll
-    inertia (the weakly compressible liquid's inertial reaction arrives
-    through its sound speed, over ~h/c0, so no held exchange is exact;
-    beyond the ratio the roll errs by more than 5% or grows: measured), or a liquid
-    whose heeling stiffness c_l (motion.still_liquid) reaches the ship's:
-    the ship would capsize statically."""
+    ship), an SPH liquid of more than sph_inertia_ratio() times the ship's
+    roll inertia (the weakly compressible liquid's inertial reaction arrives
+    through its sound speed, over ~h/c0, so no exchange over a step is exact;
+    beyond the ratio the roll errs by more than 5% or grows: measured), or a
+    liquid whose heeling stiffness c_l (motion.still_liquid) reaches the
+    ship's: the ship would capsize statically."""
     from motion.still_liquid import liquid_roll_inertia, liquid_roll_stiffness
 
     if motion.roll is not None:
@@ -125,11 +133,13 @@ def check_ship(ship: ShipSpec, motion: MotionSpec, solvers, tank: Tank, fluid: F
                          f"run them one after the other), got {list(solvers)!r}")
     if "sph" in solvers:
         i_l = liquid_roll_inertia(tank.length, tank.breadth, fluid.depth, fluid.density, ship.roll_axis)
-        if i_l > SPH_INERTIA_RATIO * ship.roll_inertia:
-            raise SceneError("ship.roll_inertia", f"= {ship.roll_inertia:g} kg m^2 is below 1/{SPH_INERTIA_RATIO:g} "
+        ratio = sph_inertia_ratio(inputs, comm_step)
+        if i_l > ratio * ship.roll_inertia:
+            raise SceneError("ship.roll_inertia", f"= {ship.roll_inertia:g} kg m^2 is below 1/{ratio:g} "
                              f"of the liquid's roll inertia I_l = {i_l:.6g} kg m^2: with the SPH tank the exchange "
-                             f"holds up to I_l/I = {SPH_INERTIA_RATIO:g} (measured, docs/ship.md); allowed: "
-                             f"[{i_l / SPH_INERTIA_RATIO:.6g}, inf) kg m^2, or the modal tank")
+                             f"holds up to I_l/I = {ratio:g} at run.inputs = {inputs!r}, run.comm_step = "
+                             f"{comm_step:g} s (0.5 with 'hold' or a step <= 0.005 s; measured, docs/ship.md); "
+                             f"allowed: [{i_l / ratio:.6g}, inf) kg m^2, or the modal tank")
     if solvers:
         c_l = liquid_roll_stiffness(tank.length, tank.breadth, fluid.depth, fluid.density, ship.roll_axis, G)
         if ship.roll_stiffness <= c_l:
@@ -198,8 +208,6 @@ def scene_from_dict(raw: dict, base_dir=".") -> Scene:
             or any(s not in SOLVERS for s in solvers) or len(set(solvers)) != len(solvers)):
         what = "a list" if ship is not None else "a non-empty list"  # [ship] alone: no solver
         raise SceneError("run.solvers", f"must be {what} of distinct names from {list(SOLVERS)}, got {solvers!r}")
-    if ship is not None:
-        check_ship(ship, motion, solvers, tank, fluid)
     coupling = rs.text("coupling", "gauss-seidel")
     if coupling not in COUPLINGS:
         raise SceneError("run.coupling", f"must be one of {list(COUPLINGS)}, got {coupling!r}")
@@ -212,6 +220,8 @@ def scene_from_dict(raw: dict, base_dir=".") -> Scene:
     if inputs not in INPUTS:
         raise SceneError("run.inputs", f"must be one of {list(INPUTS)}, got {inputs!r}")
     rs.finish()
+    if ship is not None:
+        check_ship(ship, motion, solvers, tank, fluid, inputs, comm)
 
     modal = modal_from_dict(top.sub("modal") or Section({}, "modal"))
     sph = sph_from_dict(top.sub("sph") or Section({}, "sph"), tank, fluid)

@@ -12,9 +12,9 @@ Tolerances and where they come from:
 - energy: 2%. The modal loads leave out the dispersive part of the wall
   pressure ((k h)^2/3 = 0.9% of the first mode at lr1) and the horizontal
   Euler force over the depth, so the modal liquid is not exactly
-  energy-consistent under roll: measured 1.3% of the wave work, the same at
-  comm_step 0.01, 0.005, 0.0025 s and at amplitudes 1 and 0.1 N m (a model
-  property, not a numerical error)."""
+  energy-consistent under roll: measured 1.37% of the wave work (1.34-1.35%
+  with held inputs at comm_step 0.01, 0.005, 0.0025 s and at amplitudes 1 and
+  0.1 N m: a model property, not a numerical error)."""
 
 import numpy as np
 import pytest
@@ -62,8 +62,9 @@ def test_a_ship_alone_needs_no_solver_and_sway_may_stay():
 
 @pytest.mark.integration
 def test_the_master_couples_ship_and_tank_as_the_in_process_loop(fmus, tmp_path):
-    """Gauss-Seidel through the FMUs = fmus.ship_loop step for step; Jacobi within 5% of it (both are
-    first order, with half-step shifts of opposite sign: they differ by ~ omega dt = 2%; measured 3.1%)."""
+    """Gauss-Seidel through the FMUs = fmus.ship_loop step for step; Jacobi within 5% of it (with held
+    inputs both are first order, with half-step shifts of opposite sign: they differ by ~ omega dt = 2%,
+    measured 3.1%; with linear inputs, the default, 0.028%)."""
     from fmus.master import cosimulate
 
     scene = load_scene("antiroll", ["run.t_end=20.0"])
@@ -114,9 +115,12 @@ def test_the_tuned_tank_halves_the_roll_and_splits_the_resonance(tmp_path):
     print("MEASURED antiroll RAO (omega_ratio, roll alone, roll with tank):",
           [(float(r), float(a), float(t)) for r, a, t in zip(ratios, alone, tank)])
     assert tank[at1] <= 0.5 * alone[at1]
-    peaks = [i for i in range(1, len(ratios) - 1) if tank[i] > tank[i - 1] and tank[i] > tank[i + 1]]
+    # resonance peaks: local maxima above 5 times the roll at sqrt(c/I) (the notch may carry a ripple of
+    # its own, the sloshing there being the steepest: 0.00029, 0.00041, 0.00020 rad at 0.98, 1, 1.02)
+    peaks = [i for i in range(1, len(ratios) - 1)
+             if tank[i] > tank[i - 1] and tank[i] > tank[i + 1] and tank[i] > 5 * tank[at1]]
     assert len(peaks) == 2 and ratios[peaks[0]] < 1.0 < ratios[peaks[1]], peaks
-    assert all(tank[p] > 5 * tank[at1] for p in peaks)
+    assert 0.95 < ratios[int(np.argmin(tank))] < 1.05
     assert [i for i in range(1, len(ratios) - 1) if alone[i] > alone[i - 1] and alone[i] > alone[i + 1]] == [at1]
 
 
@@ -179,15 +183,20 @@ def test_the_split_exchange_is_stable_where_the_whole_moment_is_not(ratio, input
         assert not np.all(np.isfinite(peaks["whole"])) or peaks["whole"][-1] > 100 * peaks["split"][-1]
 
 
-def test_the_sph_tank_refuses_a_liquid_heavier_than_half_the_ship():
-    """I_l/I > 0.5 with SPH: the roll errs by more than 5% or grows (docs/ship.md); the modal tank takes any ratio."""
+def test_the_sph_tank_refuses_a_liquid_too_heavy_for_the_exchange():
+    """SPH: I_l/I up to 0.5 with held inputs or a step <= 0.005 s, 0.1 with
+    linear inputs at 0.01 s (docs/ship.md); the modal tank takes any ratio."""
     i_l = liquid_roll_inertia(**load_scene("antiroll").liquid)
-    light = [f"ship.roll_inertia={1.9 * i_l!r}", "ship.roll_stiffness=400.0"]
-    with pytest.raises(SceneError, match=r"ship.roll_inertia: .* holds up to I_l/I = 0.5"):
-        load_scene("antiroll", light + ["run.solvers=['sph']"])
-    assert load_scene("antiroll", light).ship.roll_inertia == pytest.approx(1.9 * i_l)
-    assert load_scene("antiroll", [f"ship.roll_inertia={2.1 * i_l!r}", "ship.roll_stiffness=400.0",
-                                   "run.solvers=['sph']"]).run.solvers == ("sph",)
+    sph = ["ship.roll_stiffness=400.0", "run.solvers=['sph']"]
+    for ratio, extra, refused in ((0.2, [], True), (0.09, [], False), (0.4, ["run.inputs='hold'"], False),
+                                  (0.4, ["run.comm_step=0.005"], False), (0.6, ["run.inputs='hold'"], True)):
+        sets = [f"ship.roll_inertia={i_l / ratio!r}"] + sph + extra
+        if refused:
+            with pytest.raises(SceneError, match=r"ship.roll_inertia: .* the exchange holds up to I_l/I = "):
+                load_scene("antiroll", sets)
+        else:
+            assert load_scene("antiroll", sets).run.solvers == ("sph",)
+    assert load_scene("antiroll", [f"ship.roll_inertia={i_l / 10!r}", "ship.roll_stiffness=400.0"]).ship
 
 
 ORDER_RUN = ["run.t_end=8.0", "motion.ramp.duration=2.0"]
