@@ -245,3 +245,31 @@ def test_the_in_process_loop_follows_linear_inputs_as_the_master(fmus):
         loop.step(k * dt, dt)
         roll.append(loop.ship.phi)
     assert np.max(np.abs(res.signal("ship.roll") - roll)) < 1e-12 < np.max(np.abs(roll))
+
+
+@pytest.mark.slow
+@pytest.mark.integration
+def test_the_sph_tank_damps_the_roll_where_the_modal_tank_breaks(fmus):
+    """antiroll at sqrt(c/I) with a wave moment of 4 N m: the liquid breaks
+    against the wall, so the modal tank flags it (steepness, at 55 s) and
+    stops, and the SPH tank (h/dx = 4, 45 s) takes at least 50% off the roll of the ship
+    alone (issue 12; measured at h/dx = 5 over 120 s: 94.5%,
+    benchmarks/antiroll_sph.py). The last 5 periods of the run are compared
+    with A / (b omega), the ship alone's steady roll at resonance."""
+    from fmus.master import cosimulate
+
+    sets = ["ship.wave_moment.amplitude=4.0", "sph.resolution=4"]
+    modal = cosimulate(load_scene("antiroll", sets + ["run.t_end=60.0"]), fmus, notify=lambda line: None)
+    assert not modal.completed and "steepness" in modal.flags[0].reason
+    scene = load_scene("antiroll", sets + ["run.t_end=45.0", "run.solvers=['sph']"])
+    sph = cosimulate(scene, fmus)
+    assert sph.completed, sph.message
+    period = 2 * np.pi / scene.ship.wave_moment.omega
+    last = sph.time >= sph.time[-1] - 5 * period
+    roll = np.ptp(sph.signal("ship.roll")[last]) / 2
+    alone = scene.ship.wave_moment.amplitude / (scene.ship.roll_damping * scene.ship.wave_moment.omega)
+    eta = sph.signal("sph.eta_100")[last].max() / scene.fluid.depth
+    print(f"MEASURED SPH tank at A = 4 N m: roll {roll:.4g} rad against {alone:.4g} alone "
+          f"({1 - roll / alone:.1%} less), eta/h at the wall up to {eta:.2f}; modal flagged at "
+          f"t = {modal.flags[0].time:.4g} s")
+    assert roll <= 0.5 * alone and eta > 0.25
