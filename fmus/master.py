@@ -11,13 +11,18 @@ ShipRoll, solvers):
   tank's moment at t_k;
 - "jacobi": every FMU steps t_k -> t_k+1 from the outputs at t_k (what
   libcosim's fixed-step algorithm does).
-Both are first order in dt; they differ by the sign of the half-step shift.
+With inputs held (run.inputs = "hold") both are first order in dt and
+differ by the sign of the half-step shift; with "linear" (default) each FMU
+makes its inputs linear in time over the step (fmus.adapter.input_values:
+the solvers interpolate under Gauss-Seidel, extrapolate under Jacobi;
+ShipRoll extrapolates), second order.
 
 The liquid's inertia and the exchange (ship.coupling, issue 12 item 3): a
 moment held over a step lags the roll acceleration that caused it, and the
 liquid's inertial reaction -I_eff roll_acc then amplifies by -I_eff/I per
-step, unstable once the liquid's inertia exceeds the ship's (the added-mass
-instability of partitioned coupling, measured in docs/ship.md). With
+step, unstable once the liquid's inertia exceeds the ship's (a third of it
+when extrapolated: the added-mass instability of partitioned coupling,
+measured in docs/ship.md). With
 "split" (default) ShipRoll carries the frozen liquid's inertia I_l
 (motion.still_liquid) and takes the solver's ship_moment = moment + I_l
 roll_acc: what crosses the step is (I_l - I_eff) roll_acc, and
