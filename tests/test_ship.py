@@ -273,3 +273,19 @@ def test_the_sph_tank_damps_the_roll_where_the_modal_tank_breaks(fmus):
           f"({1 - roll / alone:.1%} less), eta/h at the wall up to {eta:.2f}; modal flagged at "
           f"t = {modal.flags[0].time:.4g} s")
     assert roll <= 0.5 * alone and eta > 0.25
+
+
+@pytest.mark.integration
+def test_an_interrupted_ship_run_resumes_to_the_same_signals(fmus, tmp_path):
+    """antiroll (linear inputs: the FMUs keep their previous inputs in their
+    state), stopped at t = 4.37 s and resumed from its checkpoint: signals.csv
+    equal to an uninterrupted run's, bit for bit."""
+    from fmus.master import cosimulate
+
+    scene = load_scene("antiroll", ["run.t_end=10.0", "run.checkpoint_interval=2.0"])
+    cosimulate(scene, fmus, signals_csv=tmp_path / "whole.csv")
+    polls = iter(range(1, 10**6))
+    first = cosimulate(scene, fmus, signals_csv=tmp_path / "signals.csv", should_stop=lambda: next(polls) == 437)
+    again = cosimulate(scene, fmus, signals_csv=tmp_path / "signals.csv", resume=True)
+    assert not first.completed and again.completed and again.resumed_at == pytest.approx(4.37)
+    assert (tmp_path / "signals.csv").read_text() == (tmp_path / "whole.csv").read_text()
