@@ -149,13 +149,19 @@ def input_values(slave, names, dt):
       stepped first): linear from the previous step's to these;
     - extrapolate: the inputs were set at t (Jacobi, or upstream of the FMUs
       they come from): linear through the previous step's, to t + dt.
-    Both linear modes are second order; the first step holds."""
+    Both linear modes are second order; the first step holds (step_inputs)."""
     now = [float(getattr(slave, n)) for n in names]
     prev, prev_dt = slave._previous, slave._previous_dt
     slave._previous, slave._previous_dt = now, dt
-    if slave.input_mode == "hold" or prev is None:
+    return step_inputs(slave.input_mode, now, prev, dt, prev_dt)
+
+
+def step_inputs(mode, now, prev, dt, prev_dt):
+    """(start, end or None) of inputs `now` over a step of dt, the previous
+    step's inputs `prev` (None: none yet) over prev_dt, by mode (input_values)."""
+    if mode == "hold" or prev is None:
         return now, None
-    if slave.input_mode == "interpolate":
+    if mode == "interpolate":
         return prev, now
     return now, [a + (a - b) * dt / prev_dt for a, b in zip(now, prev)]
 

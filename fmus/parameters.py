@@ -174,6 +174,14 @@ def ship_values(scene: Scene) -> dict:
             "ramp_start": m.ramp_start, "ramp_duration": m.ramp_duration, "input_mode": input_mode(scene, ship=True)}
 
 
+def roll_ship(p: dict):
+    """motion.ship_roll.RollShip of ShipRoll's parameter values p (as ship_values gives them)."""
+    from motion.ship_roll import RollShip
+
+    return RollShip(p["roll_inertia"], p["roll_damping"], p["roll_stiffness"], p["wave_amplitude"],
+                    p["wave_omega"], p["wave_phase"], p["ramp_start"], p["ramp_duration"], p["liquid_inertia"])
+
+
 def default_values() -> dict:
     """Start values of every FMU parameter: those the master sets for the
     default scene under Jacobi coupling, the order of fixed-step hosts (fmpy's

@@ -13,6 +13,7 @@ from dataclasses import replace
 
 import numpy as np
 
+from fmus.adapter import step_inputs
 from motion.ship_roll import RollShip, RollState
 from motion.still_liquid import liquid_roll_inertia
 from scene.solvers import modal_config, sph_config
@@ -22,12 +23,11 @@ def roll_ship(scene, omega=None, warm=False) -> RollShip:
     """The RollShip of a scene with [ship] (fmus.parameters.ship_values: the
     same numbers ShipRoll gets), its wave frequency replaced by omega [rad/s]
     if given; a warm sweep point starts without the ramp."""
-    from fmus.parameters import ship_values
+    from fmus.parameters import roll_ship as of_values, ship_values
 
     p = ship_values(scene)
-    return RollShip(p["roll_inertia"], p["roll_damping"], p["roll_stiffness"], p["wave_amplitude"],
-                    p["wave_omega"] if omega is None else omega, p["wave_phase"],
-                    0.0 if warm else p["ramp_start"], 0.0 if warm else p["ramp_duration"], p["liquid_inertia"])
+    return of_values({**p, "wave_omega": p["wave_omega"] if omega is None else omega,
+                      **({"ramp_start": 0.0, "ramp_duration": 0.0} if warm else {})})
 
 
 def tank_solver(scene, probes_x):
@@ -55,24 +55,21 @@ class ShipLoop:
         self.split = scene.ship.coupling == "split"
         self.inertia = liquid_roll_inertia(**scene.liquid)
         self.tank_moment = 0.0
-        self.linear = scene.run.inputs == "linear"  # as fmus.adapter.input_values under Gauss-Seidel
+        # input modes as the master sets them under Gauss-Seidel (fmus.parameters.input_mode)
+        self.modes = ("extrapolate", "interpolate") if scene.run.inputs == "linear" else ("hold", "hold")
         self._last = None  # (tank moment, kinematics, step) of the previous step
 
     def step(self, t: float, h: float) -> None:
-        m_end = kin_start = None
-        if self.linear and self._last is not None:  # the ship extrapolates the moment, the solver interpolates
-            m_end = self.tank_moment + (self.tank_moment - self._last[0]) * h / self._last[2]
-            kin_start = self._last[1]
-        if not self.ship.advance(h, self.tank_moment, m_end):
+        prev_m, prev_kin, prev_h = self._last or (None, None, 0.0)
+        (m_start,), m_end = step_inputs(self.modes[0], [self.tank_moment], prev_m, h, prev_h)
+        m_end = None if m_end is None else m_end[0]
+        if not self.ship.advance(h, m_start, m_end):
             raise FloatingPointError(f"the roll diverged in the step from t = {t:g} s")
-        kin = self.ship.kinematics(self.tank_moment if m_end is None else m_end)
+        kin = self.ship.kinematics(m_start if m_end is None else m_end)
         if self.solver is not None:
-            if kin_start is None:
-                self.solver.advance(t, h, kin)
-            else:
-                self.solver.advance(t, h, kin_start, kin)
+            self.solver.advance(t, h, *step_inputs(self.modes[1], kin, prev_kin, h, prev_h))
             moment = self.solver.loads()[2]
-            self._last = (self.tank_moment, kin, h)
+            self._last = ([self.tank_moment], kin, h)
             self.tank_moment = moment + self.inertia * kin[8] if self.split else moment
 
     def elevations(self) -> np.ndarray:
@@ -96,7 +93,7 @@ class ShipPeriods:
 
     def __init__(self, scene, omega: float, probes_x, state0=None):
         warm = state0 is not None
-        if warm and scene.run.solvers == ["sph"] or warm and scene.run.solvers == ("sph",):
+        if warm and "sph" in scene.run.solvers:  # a warm SPH state needs no settling
             scene = replace(scene, sph=replace(scene.sph, settle=0.0))
         self.loop = ShipLoop(scene, roll_ship(scene, omega, warm), probes_x)
         if warm:

@@ -3,7 +3,8 @@
     (I + I_l) phi'' + b phi' + c phi = r(t) A sin(omega t + phase) + M_tank,
 
 with M_tank the input `tank_moment` (counter-clockwise about the roll axis,
-DESIGN section 6, held over a communication step) and I_l the parameter
+DESIGN section 6; held over a communication step or extrapolated through the
+last two, by input_mode: adapter.input_values) and I_l the parameter
 `liquid_inertia` (the frozen liquid's inertia moved to the ship side: then
 tank_moment takes the solvers' `ship_moment`; with 0 their whole `moment`).
 Outputs the nine kinematics of DESIGN section 2 (sway and heave zero), so
@@ -13,8 +14,8 @@ connects roll, roll_rate and roll_acc)."""
 import math
 
 from fmus import adapter
-from fmus.parameters import KINEMATICS, SHIP_PARAMETERS
-from motion.ship_roll import RollShip, RollState
+from fmus.parameters import KINEMATICS, SHIP_PARAMETERS, roll_ship
+from motion.ship_roll import RollState
 
 
 class ShipRollModel:
@@ -54,9 +55,7 @@ class ShipRollModel:
             "liquid_inertia", lo=0.0, lo_open=False, rng="in [0, inf) kg m^2")
         motion_from_dict({"ramp": {"start": p["ramp_start"], "duration": p["ramp_duration"]}},  # the ramp's checks
                          omega_r=float("nan"), default_axis=(0.0, 0.0))
-        w = spec.wave_moment
-        self._ship = RollShip(spec.roll_inertia, spec.roll_damping, spec.roll_stiffness, w.amplitude, w.omega,
-                              w.phase, p["ramp_start"], p["ramp_duration"], liquid)
+        self._ship = roll_ship({**p, "wave_omega": spec.wave_moment.omega, "liquid_inertia": liquid})
         self._t = self._start
         self._publish()
 
