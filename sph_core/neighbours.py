@@ -20,6 +20,9 @@ import numpy as np
 
 from sph_core.kernel import dw_dr_over_r, w
 
+INDEX = np.int32   # neighbour indices (up to 2^31 particles)
+PAIR = np.float32  # stored kernel values and gradients; every sum over pairs is in double
+
 
 @nb.njit(cache=True)
 def build_cells(x, y, offset, x0, y0, size, ncx, ncy, cell_start, order, cells, cursor):
@@ -150,9 +153,9 @@ class NeighbourList:
     def _reserve(self, n):
         if n > self._capacity:
             self._capacity = c = int(n * 1.25) + 16
-            self.nbr = np.empty(c, dtype=np.int64)
-            self.w = np.empty(0 if self.gradients else c)
-            self.gx, self.gy = (np.empty(c if self.gradients else 0) for _ in range(2))
+            self.nbr = np.empty(c, dtype=INDEX)
+            self.w = np.empty(0 if self.gradients else c, dtype=PAIR)
+            self.gx, self.gy = (np.empty(c if self.gradients else 0, dtype=PAIR) for _ in range(2))
 
     def build(self, qx, qy, x, y, grid: CellGrid, more: CellGrid = None):
         """Neighbours of the query points among the particles binned in grid
