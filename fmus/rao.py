@@ -40,6 +40,8 @@ COLUMNS = ("omega_ratio", "direction", "eta_095_max", "eta_099_max", "eta_100_ma
 SHIP_COLUMNS = COLUMNS + ("roll_max",)  # a scene with [ship]: steady roll amplitude [rad], (max - min)/2
 PROBES = (0.95, 0.99, 1.0)
 SOLVERS = ("modal", "sph")
+STARTS = ("previous", "rest", "modal")  # where a point starts: see start_of
+MODAL_START_PERIODS = 1000  # most periods of a modal start's own run to steady, whatever --periods (seconds)
 
 
 def parse_range(text: str):
@@ -81,6 +83,7 @@ class PointSpec:
     tol: float
     sph_config: object = None  # one SPH configuration (c0) for the whole sweep
     threads: int = 0           # numba threads in the worker; 0: leave as is
+    start: str = "previous"    # "previous" (the chain's last state), "rest" or "modal" (see START)
 
     @property
     def key(self):
@@ -132,13 +135,22 @@ class SweepInterrupted(Exception):
 def compute_point(spec: PointSpec, previous=None, should_stop=None):
     """Run one frequency; previous: (row, state) of the chain's previous point,
     or None to start from rest. Returns (row, final state or None if the run
-    left its range fatally, so that the next point starts from rest).
+    left its range fatally, so that the next point starts from rest). With
+    spec.start = "modal" the state is the modal system's (modal_steady), the
+    chain's continuation, and the SPH point starts under its wave.
     should_stop() is polled after every period: when true, the point is
     abandoned (_Stopped)."""
     scene = spec.scene
     omega = spec.ratio * (scene.omega_r if scene.ship is None else scene.ship.natural_frequency)
     x = [p * scene.tank.length for p in PROBES]
-    state0 = None if previous is None or spec.direction == "none" else previous[1]
+    state0 = None if previous is None or spec.direction == "none" or spec.start == "rest" else previous[1]
+    wave = modal_y = None
+    if spec.start == "modal":  # the chain carries the modal state; the SPH starts under its wave
+        modal_y = modal_steady(spec, omega, x, state0, should_stop)
+        state0 = None
+        if modal_y is not None:
+            n = modal_y.size // 2
+            wave = (modal_y[:n], modal_y[n:])
     if spec.threads:
         import numba
 
@@ -155,7 +167,7 @@ def compute_point(spec: PointSpec, previous=None, should_stop=None):
     else:
         from sph_core.sweep import SPHPeriods
 
-        stepper, fatal = SPHPeriods(spec.sph_config, scene.motion_config(), omega, x, state0), 1
+        stepper, fatal = SPHPeriods(spec.sph_config, scene.motion_config(), omega, x, state0, wave=wave), 1
     extremes, history, worst, is_steady = [], [], 0, False
     for _ in range(spec.max_periods):
         if should_stop is not None and should_stop():
@@ -181,7 +193,35 @@ def compute_point(spec: PointSpec, previous=None, should_stop=None):
            "valid": int(worst == 0), "periods": len(history), "steady": int(is_steady)}
     if scene.ship is not None:
         row["roll_max"] = float(0.5 * (last[:, -1, 0].max() - last[:, -1, 1].min()))
+    if spec.start == "modal":  # the chain goes on from the modal state; the SPH state rides along
+        return row, (None if modal_y is None else {**stepper.state(), "y": modal_y})
     return row, (None if worst == fatal else stepper.state())
+
+
+def modal_steady(spec: PointSpec, omega: float, x, state0=None, should_stop=None):
+    """The modal system at omega, from state0 (its chain's previous point) or
+    from rest, run in whole periods to the sweep's steady criterion (at most
+    MODAL_START_PERIODS): its state y = [H, U] at the forcing phase of t = 0,
+    or None (with a line on stderr) if it left its range first."""
+    import sys
+
+    from modal_core.observe import VALID
+    from modal_core.sweep import ModalPeriods
+
+    stepper = ModalPeriods(modal_config(spec.scene), spec.scene.motion_config(), omega, x, state0)
+    history = []
+    for _ in range(MODAL_START_PERIODS):
+        if should_stop is not None and should_stop():
+            raise _Stopped()
+        ext, code = stepper.period()
+        if code != VALID:
+            print(f"slosh: omega/omega_r = {spec.ratio:g}: the modal system left its range after "
+                  f"{len(history) + 1} period(s); the SPH point starts from rest", file=sys.stderr)
+            return None
+        history.append((ext[-1, 0], ext[-1, 1]))
+        if steady(history, spec.window, spec.tol):
+            break
+    return stepper.state()["y"]
 
 
 def _real(k) -> bool:
@@ -296,12 +336,31 @@ def _sph_config(scene, ratios):
     return sph_config(fast)
 
 
-def chains(scene, ratios, direction, solver, max_periods, window, tol, threads=0):
+def start_of(solver: str, direction: str, start=None, ship=False) -> str:
+    """Where each point starts: "previous" (the chain's last state: continuation,
+    both branches of the bifurcation), "rest" (the scene's ramp from rest) or
+    "modal" (SPH only: a layer laid under the modal system's steady wave at
+    the same frequency, the modal system itself continued along the chain).
+    Default: "rest" for direction none, else "modal" for the SPH tank (the
+    fewest periods to steady, benchmarks/sph_start.py) and "previous" otherwise."""
+    if start is None:
+        return "rest" if direction == "none" else "modal" if solver == "sph" and not ship else "previous"
+    if start not in STARTS:
+        raise ValueError(f"--start: = {start!r} is out of range: allowed one of {', '.join(STARTS)}")
+    if start == "modal" and (solver != "sph" or ship):
+        raise ValueError("--start: = 'modal' is out of range: allowed with --solver sph, for a tank without [ship]")
+    if start == "previous" and direction == "none":
+        raise ValueError("--start: = 'previous' is out of range: allowed with --direction up, down or both")
+    return start
+
+
+def chains(scene, ratios, direction, solver, max_periods, window, tol, threads=0, start=None):
     """The sweep as chains of PointSpecs: each chain runs in order."""
     sph_cfg = _sph_config(scene, ratios) if solver == "sph" else None
+    start = start_of(solver, direction, start, scene.ship is not None)
 
     def spec(r, d):
-        return PointSpec(scene, solver, float(r), d, max_periods, window, tol, sph_cfg, threads)
+        return PointSpec(scene, solver, float(r), d, max_periods, window, tol, sph_cfg, threads, start)
 
     if direction == "none":
         return [[spec(r, "none")] for r in ratios]
@@ -310,7 +369,7 @@ def chains(scene, ratios, direction, solver, max_periods, window, tol, threads=0
 
 
 def sweep(scene, ratios, direction="up", out_dir=".", n_periods=300, window=5, solver="modal", tol=5e-3,
-          scheduler="local", workers=None, should_stop=None, force=False) -> list:
+          scheduler="local", workers=None, should_stop=None, force=False, start=None) -> list:
     """Run (or finish) the sweep into out_dir; scheduler: 'serial' (this
     process), 'local' (a Dask LocalCluster) or the address of a Dask scheduler.
     should_stop() is polled as the sweep goes: when true, the points in
@@ -324,10 +383,13 @@ def sweep(scene, ratios, direction="up", out_dir=".", n_periods=300, window=5, s
     if scene.ship is None and (scene.motion.sway is None or scene.motion.table is not None):
         raise ValueError("slosh rao sweeps the sway frequency: the scene needs [motion.sway] (or [ship])")
     check_settings(n_periods, window, tol, workers)
+    start = start_of(solver, direction, start, scene.ship is not None)
     swept = ("name", "plots", "motion.sway.omega", "motion.sway.omega_ratio",  # fields that do not change a point
              "ship.wave_moment.omega", "ship.wave_moment.omega_ratio")
     identity = {**{k: v for k, v in flatten(scene.to_dict()).items() if k not in swept and not k.startswith("run.")},
-                "--solver": solver, "--periods": n_periods, "--window": window, "--tol": tol}
+                "--solver": solver, "--periods": n_periods, "--window": window, "--tol": tol,
+                **({} if start == ("rest" if direction == "none" else "previous") else {"--start": start})}
+    # (--start enters the identity only where it differs from the starts of before it existed)
     folder = SweepFolder(out_dir, json.loads(json.dumps(identity, default=str)), force,
                          SHIP_COLUMNS if scene.ship is not None else COLUMNS)
     done = folder.finished()
@@ -335,7 +397,7 @@ def sweep(scene, ratios, direction="up", out_dir=".", n_periods=300, window=5, s
     n_chains = len(ratios) if direction == "none" else 2 if direction == "both" else 1
     n_workers = max(1, min(workers or cores, n_chains, cores))
     threads = 0 if scheduler == "serial" else max(1, cores // n_workers)  # numba threads per worker
-    plan = chains(scene, ratios, direction, solver, n_periods, window, tol, threads)
+    plan = chains(scene, ratios, direction, solver, n_periods, window, tol, threads, start)
     todo = []  # (chain remainder, previous (row, state) or None)
     for chain in plan:
         i = 0

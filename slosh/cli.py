@@ -163,18 +163,20 @@ def exit_status(result, interrupted: bool) -> int:
 
 
 def cmd_rao(args):
-    from fmus.rao import SweepInterrupted, check_settings, parse_range, sweep
+    from fmus.rao import SweepInterrupted, check_settings, parse_range, start_of, sweep
 
     check_settings(args.periods, args.window, args.tol, args.workers)  # sweep() checks them again, as a library
     _check_scheduler(args.scheduler)
     ratios = parse_range(args.omega_ratio)
     scene = _scene(args)
+    start_of(args.solver, args.direction, args.start, scene.ship is not None)
     out = _out(args, (), outdir.default(scene.name, "-rao"))
     t0 = time.perf_counter()
     try:
         with StopRequest() as stop:
             rows = sweep(scene, ratios, args.direction, out, args.periods, args.window, args.solver, args.tol,
-                         args.scheduler, args.workers, should_stop=stop.requested, force=args.force)
+                         args.scheduler, args.workers, should_stop=stop.requested, force=args.force,
+                         start=args.start)
     except SweepInterrupted as exc:
         again = [a for a in args.argv if a != "--force"]
         if args.out is None:
@@ -364,6 +366,10 @@ def build_parser():
     q.add_argument("--omega-ratio", required=True, metavar="START:STOP:STEP",
                    help="sway frequency / omega_r; with [ship]: wave-moment frequency / sqrt(c/I)")
     q.add_argument("--direction", default="up", choices=("up", "down", "both", "none"))
+    q.add_argument("--start", choices=("previous", "rest", "modal"),
+                   help="where each point starts: the chain's previous state, rest (with the ramp), or (SPH) "
+                        "under the modal system's steady wave at that frequency; default: rest for --direction "
+                        "none, else modal for SPH, previous for the modal system")
     q.add_argument("--periods", type=int, default=300, help="most forcing periods per frequency")
     q.add_argument("--window", type=int, default=5,
                    help="periods that must be steady, and over which the extremes are taken")

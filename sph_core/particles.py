@@ -71,3 +71,32 @@ def ghost_particles(cfg: SPHConfig, lat: Lattice):
     cat = np.concatenate
     return (cat(gx), cat(gy), cat(mx), cat(my), cat(fx).astype(np.bool_), cat(fy).astype(np.bool_),
             lat.dx_x * dy)
+
+
+def wave_particles(cfg: SPHConfig, lat: Lattice, H, U):
+    """The layer's lattice laid under a long wave given by its modal amplitudes
+    (DESIGN section 4, paper eq. III.3): eta(x) = sum_n H_n cos(n k x) and the
+    depth-averaged velocity u(x) = sum_n U_n sin(n k x), k = pi/L. Each lattice
+    column keeps its rows, spaced evenly over the local depth h + eta(x); u is
+    uniform over the depth and v = -y du/dx (continuity, div u = 0, v = 0 at
+    the bottom); density hydrostatic under the local surface, mass = rho x
+    the particle's area, so each column carries the liquid above its width.
+    Returns x, y, u, v, rho, mass (the lattice's order and count)."""
+    H, U = np.asarray(H, float), np.asarray(U, float)
+    h, L = cfg.depth, cfg.length
+    nx = int(round(L / lat.dx_x))
+    ny = int(round(h / lat.dx_y))
+    xs = (np.arange(nx) + 0.5) * lat.dx_x
+    nk = np.arange(1, H.size + 1) * np.pi / L
+    eta = np.cos(np.outer(xs, nk)) @ H
+    u = np.sin(np.outer(xs, nk)) @ U
+    du_dx = np.cos(np.outer(xs, nk)) @ (nk * U)
+    depth = h + eta
+    if not np.all(depth > 2.0 * lat.dx_y):
+        raise ValueError(f"the wave leaves less than two particle rows of depth (min h + eta = {depth.min():.4g} m)")
+    dy = depth / ny
+    Y = (np.arange(ny)[None, :] + 0.5) * dy[:, None]                     # (nx, ny), as fluid_particles
+    rho = cfg.density * (1.0 + cfg.g * (depth[:, None] - Y) / cfg.sound_speed**2)
+    X = np.repeat(xs[:, None], ny, axis=1)
+    return (X.ravel(), Y.ravel(), np.repeat(u[:, None], ny, axis=1).ravel(), (-Y * du_dx[:, None]).ravel(),
+            rho.ravel(), (rho * lat.dx_x * dy[:, None]).ravel())

@@ -26,7 +26,7 @@ from sph_core.forces import fluid_rhs
 from sph_core.free_surface import detect_free_surface
 from sph_core.integrator import RK4
 from sph_core.neighbours import CellGrid, NeighbourList
-from sph_core.particles import fluid_particles, ghost_particles, lattice
+from sph_core.particles import fluid_particles, ghost_particles, lattice, wave_particles
 from sph_core.probes import kernel_mass_table, liquid_loads, probe_elevations, probe_samples
 from sph_core.renormalization import renormalize
 from sph_core.shifting import apply_shift, shift_vectors
@@ -161,6 +161,21 @@ class SPHSolver:
         self.S[2:4] = 0.0
         self.settle_steps = n
         self._observed = -1
+
+    def lay_wave(self, H, U) -> None:
+        """Replace the layer by one under the long wave of modal amplitudes H
+        (eta [m]) and U (depth-averaged u [m/s]) (particles.wave_particles), at
+        t = 0 with zeroed counters: a sweep point that starts from the modal
+        system's state. The particle count stays; the masses are the new layer's."""
+        if self.cfg.block_width > 0.0:
+            raise ValueError("a wave start needs a layer, not a block")
+        x, y, u, v, rho, mass = wave_particles(self.cfg, self.lattice, H, U)
+        self.S[:] = x, y, u, v, rho
+        self.mass[:] = mass
+        self.t, self.steps, self.settle_steps, self.work = 0.0, 0, 0, 0.0
+        self._observed = -1
+        self._potential0 = self._potential()
+        self._energy0 = self._stored_energy()
 
     # --- right-hand side -------------------------------------------------
     def _set_wall_force(self):

@@ -1,6 +1,7 @@
 """One frequency of a sweep with the delta-SPH solver: whole forcing periods
-of the sway at omega, from the settled layer (with the scene's ramp) or from
-the particle state of the previous frequency (no ramp). The sweep itself
+of the sway at omega, from the settled layer (with the scene's ramp), from
+the particle state of the previous frequency, or from a layer laid under
+the modal system's wave at that frequency (no ramp for either). The sweep itself
 (continuation, steady state, scheduling) is fmus/rao.py."""
 
 import numpy as np
@@ -19,11 +20,13 @@ class SPHPeriods:
     (n = ceil(T/dt) equal steps); the kinematics are exact at each step's start."""
 
     def __init__(self, cfg: SPHConfig, motion: MotionConfig, omega: float, probes_x, state0=None,
-                 samples=SAMPLES_PER_PERIOD):
-        warm = state0 is not None
+                 samples=SAMPLES_PER_PERIOD, wave=None):
+        warm = state0 is not None or wave is not None
         self.solver = SPHSolver(cfg if not warm else _no_settle(cfg), probes_x)
-        if warm:
+        if state0 is not None:
             self.solver.restore({**state0, "t": 0.0})
+        elif wave is not None:  # (H, U): the modal system's state at the forcing phase of t = 0
+            self.solver.lay_wave(*wave)
         self.motion = Motion(sway_at(motion, omega, warm))
         self.T = 2.0 * np.pi / omega
         self.n = int(np.ceil(self.T / self.solver.dt))

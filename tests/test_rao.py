@@ -11,6 +11,7 @@ import time
 import numpy as np
 import pytest
 
+from fmus.archive import unpack
 from fmus.rao import compute_point, chains, parse_range, steady, sweep
 from scene import load_scene
 
@@ -132,8 +133,27 @@ def test_sph_sweep_continues_from_the_particle_state(tmp_path):
     agree to the last bit; each chain keeps its particle state for the next point."""
     pytest.importorskip("dask.distributed")
     scene = load_scene("lr1", ["sph.resolution=4", "output.plots=false"])
-    a = sweep(scene, np.array([1.0, 1.1]), "both", tmp_path / "a", 3, 1, "sph", scheduler="serial")
-    b = sweep(scene, np.array([1.0, 1.1]), "both", tmp_path / "b", 3, 1, "sph", scheduler="local", workers=2)
+    a = sweep(scene, np.array([1.0, 1.1]), "both", tmp_path / "a", 3, 1, "sph", scheduler="serial", start="previous")
+    b = sweep(scene, np.array([1.0, 1.1]), "both", tmp_path / "b", 3, 1, "sph", scheduler="local", workers=2,
+              start="previous")
     assert (tmp_path / "a" / "rao.csv").read_bytes() == (tmp_path / "b" / "rao.csv").read_bytes()
     assert len(a) == len(b) == 4 and all(r["valid"] for r in a)
     assert (tmp_path / "a" / "states" / "up_1.npz").exists()
+
+
+def test_sph_point_started_under_the_modal_wave_is_near_its_steady_state_at_once(tmp_path):
+    """--start modal (the SPH sweeps' default): at omega/omega_r = 1.02, near
+    resonance, the modal system runs to steady (71 periods from rest, a
+    second) and the SPH layer starts under its wave: in its 2nd period max
+    eta(L) is 0.73 of the modal steady value (h/dx = 4; the SPH's own steady
+    wave is smaller), where a start from rest, still in its ramp, has 0.066.
+    Bounds: >= 0.5 and <= 0.3."""
+    scene = load_scene("lr1", ["sph.resolution=4", "output.plots=false"])
+    r = np.array([1.02])
+    modal = sweep(scene, r, "up", tmp_path / "m", 300, 5, "modal", scheduler="serial")[0]
+    warm = sweep(scene, r, "up", tmp_path / "w", 2, 1, "sph", scheduler="serial")[0]
+    cold = sweep(scene, r, "none", tmp_path / "c", 2, 1, "sph", scheduler="serial")[0]
+    assert modal["steady"] and warm["valid"] and cold["valid"]
+    assert warm["eta_100_max"] >= 0.5 * modal["eta_100_max"]
+    assert cold["eta_100_max"] <= 0.3 * modal["eta_100_max"]
+    assert "y" in unpack((tmp_path / "w" / "states" / "up_1.02.npz").read_bytes())  # the chain's modal state

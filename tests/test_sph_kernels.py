@@ -139,3 +139,29 @@ def test_compression_energy_is_the_integral_of_p_over_rho_squared():
     rho, m, c0 = np.array([990.0, 1000.0, 1013.0]), np.array([1.0, 2.0, 0.5]), 12.0
     e = sum(mi * quad(lambda r: c0**2 * (r - 1000.0) / r**2, 1000.0, ri)[0] for mi, ri in zip(m, rho))
     assert internal_energy(m, rho, 1000.0, c0) == pytest.approx(e, rel=1e-10)
+
+
+def test_a_layer_laid_under_a_modal_wave_reads_back_its_surface():
+    """A sweep's modal start (SPHSolver.lay_wave): under eta = sum H_n cos(n k x)
+    with u = sum U_n sin(n k x), v = -y du/dx, the layer keeps the still
+    layer's volume exactly (the cosines sum to zero over the lattice columns),
+    its probes read eta back within 1e-3 h (measured 2.3e-4 h at h/dx = 10:
+    the probes' kernel mass) and the continuity equation sees the velocity
+    field as divergence-free: median |D rho/Dt|/rho below 2% of max |du/dx|
+    (measured 0.46%; laid with v = 0 it is 45%)."""
+    cfg = SPHConfig(length=1.175, height=0.3, depth=0.06, breadth=0.12, resolution=10)
+    L, h = cfg.length, cfg.depth
+    xp = np.array([0.05, 0.25, 0.5, 0.75, 0.95]) * L
+    s = SPHSolver(cfg, xp)
+    k = np.pi / L
+    w = np.sqrt(cfg.g * k * np.tanh(k * h))
+    a = 0.2 * h
+    H, U = np.array([a, 0.3 * a]), np.array([a * w / (k * h), 0.2 * a * w / (k * h)])
+    s.lay_wave(H, U)
+    assert np.sum(s.mass / s.S[4]) == pytest.approx(L * h, rel=1e-12)
+    eta = H[0] * np.cos(k * xp) + H[1] * np.cos(2 * k * xp)
+    assert np.abs(s.elevations() - eta).max() < 1e-3 * h
+    s.rhs(s.S, s.D)
+    inner = ~s.free_surface() & (s.S[0] > 3 * cfg.eps) & (s.S[0] < L - 3 * cfg.eps) & (s.S[1] > 2 * cfg.eps)
+    du_dx = k * abs(U[0]) + 2 * k * abs(U[1])
+    assert np.median(np.abs(s.D[4][inner] / s.S[4][inner])) < 0.02 * du_dx

@@ -52,6 +52,10 @@ ROWS = [
     ([*RAO, "--solver", "fem"],
      "slosh rao: argument --solver: invalid choice: 'fem' (choose from 'modal', 'sph', 'none') (see slosh rao --help)"),
     ([*RAO, "--direction", "sideways"], None),
+    ([*RAO, "--start", "modal"],
+     "--start: = 'modal' is out of range: allowed with --solver sph, for a tank without [ship]"),
+    ([*RAO, "--direction", "none", "--start", "previous"],
+     "--start: = 'previous' is out of range: allowed with --direction up, down or both"),
     (["reproduce", "--scheduler", "x"],
      "--scheduler: = 'x' is out of range: allowed 'local', 'serial' or a Dask scheduler address such as "
      "tcp://host:8786"),
