@@ -4,7 +4,10 @@ system or the delta-SPH solver, on Dask or in this process.
 Branches: 'up' / 'down' run one chain in which every frequency starts from
 the final state of the previous one (continuation: both branches of the
 bifurcation appear); 'both' runs the two chains in parallel; 'none' starts
-every point from rest, all points in parallel.
+every point from rest, all points in parallel. The SPH's default start,
+'modal' (start_of), continues the modal system along the chains instead (a
+second a point, in this process) and lays each SPH point under the modal
+steady wave of its branch: the SPH points then all run in parallel.
 
 Steady state: a point runs whole forcing periods until, over `window`
 consecutive periods, the maximum and the minimum of eta at x/L = 1 change
@@ -394,21 +397,11 @@ def sweep(scene, ratios, direction="up", out_dir=".", n_periods=300, window=5, s
                          SHIP_COLUMNS if scene.ship is not None else COLUMNS)
     done = folder.finished()
     cores = os.cpu_count() or 1
-    n_chains = len(ratios) if direction == "none" else 2 if direction == "both" else 1
+    independent = direction == "none" or start == "modal"  # points that need no other point's SPH state
+    n_chains = len(ratios) * (2 if direction == "both" else 1) if independent else 2 if direction == "both" else 1
     n_workers = max(1, min(workers or cores, n_chains, cores))
     threads = 0 if scheduler == "serial" else max(1, cores // n_workers)  # numba threads per worker
     plan = chains(scene, ratios, direction, solver, n_periods, window, tol, threads, start)
-    todo = []  # (chain remainder, previous (row, state) or None)
-    for chain in plan:
-        i = 0
-        while i < len(chain) and chain[i].key in done:
-            i += 1
-        previous = None
-        if 0 < i < len(chain) and chain[0].direction != "none":
-            state = folder.load_state(chain[i - 1].key)
-            previous = None if state is None else (done[chain[i - 1].key], state)
-        if i < len(chain):
-            todo.append((chain[i:], previous))
     total = sum(len(c) for c in plan)
     progress = Progress(total, label="points", unit="")
     progress.update(len(done))
@@ -420,6 +413,7 @@ def sweep(scene, ratios, direction="up", out_dir=".", n_periods=300, window=5, s
 
     stop = should_stop or (lambda: False)
     try:
+        todo = modal_start_points(plan, done, stop) if start == "modal" else resume_points(plan, done, folder)
         if scheduler == "serial":
             for chain, previous in todo:
                 for spec in chain:
@@ -442,6 +436,41 @@ def sweep(scene, ratios, direction="up", out_dir=".", n_periods=300, window=5, s
                           window, "none", tol, "serial", should_stop=should_stop, force=force)
         plot_rao(scene, rows, Path(out_dir) / "rao.png", solver, alone)
     return rows
+
+
+def resume_points(plan, done, folder) -> list:
+    """(chain remainder, previous (row, state) or None) for each chain not yet
+    finished: it goes on from the state of its last finished point."""
+    todo = []
+    for chain in plan:
+        i = 0
+        while i < len(chain) and chain[i].key in done:
+            i += 1
+        previous = None
+        if 0 < i < len(chain) and chain[0].direction != "none":
+            state = folder.load_state(chain[i - 1].key)
+            previous = None if state is None else (done[chain[i - 1].key], state)
+        if i < len(chain):
+            todo.append((chain[i:], previous))
+    return todo
+
+
+def modal_start_points(plan, done, should_stop=None) -> list:
+    """With --start modal an SPH point needs only the modal state of its chain's
+    previous point: the modal chains are run here first (about a second a
+    point, modal_steady), and every unfinished SPH point becomes a chain of
+    its own, all of them free to run at once. compute_point reruns that one
+    modal step from the same state (the same numbers)."""
+    todo = []
+    for chain in plan:
+        y = None
+        for spec in chain:
+            if spec.key not in done:
+                todo.append(([spec], None if y is None else (None, {"y": y})))
+            omega = spec.ratio * spec.scene.omega_r
+            x = [p * spec.scene.tank.length for p in PROBES]
+            y = modal_steady(spec, omega, x, None if y is None else {"y": y}, should_stop)
+    return todo
 
 
 def _run_dask(todo, finish, scheduler, n_workers, should_stop):
