@@ -89,9 +89,8 @@ def profile_sph_core(resolution: int, alpha: float, steps: int = 100) -> dict:
         return wrapper
 
     targets = [(sol, n) for n in ("_load_fluid", "update_ghosts", "renormalize", "body_force", "fluid_rhs",
-                                   "add_wall_guard", "_check_state", "stable_step", "power", "reflect_into_tank",
-                                   "largest_displacement")]
-    targets += [(nbrs, n) for n in ("build_cells", "count_candidates", "fill_neighbours", "refine_neighbours")]
+                                   "add_wall_guard", "_check_state", "stable_step", "power", "reflect_into_tank")]
+    targets += [(nbrs, n) for n in ("build_cells", "count_candidates", "fill_neighbours")]
     targets += [(integ, n) for n in ("_combine", "_finish")]
     saved = [(m, n, getattr(m, n)) for m, n in targets]
     s = sol.SPHSolver(mm_sph_config(resolution, alpha))

@@ -43,8 +43,8 @@ def main(argv=None):
     cfg = _sph_config(scene, [max(ratios)])  # one c0 for all, as a sweep up to the highest would take
     out = {"scene": "lr1", "resolution": args.resolution, "sound_speed": cfg.sound_speed,
            "periods_max": args.periods, "runs": []}
-    for r in ratios:
-        for start in ("rest", "modal", "previous"):
+    for start in ("modal", "previous", "rest"):  # the cheapest first: a cut-short run keeps the most
+        for r in ratios:
             previous = None
             if start == "previous":
                 prev_row, prev_state, _ = point(scene, cfg, r - STEP, "modal", args.periods)
