@@ -86,7 +86,7 @@ class PointSpec:
     tol: float
     sph_config: object = None  # one SPH configuration (c0) for the whole sweep
     threads: int = 0           # numba threads in the worker; 0: leave as is
-    start: str = "previous"    # "previous" (the chain's last state), "rest" or "modal" (see START)
+    start: str = "previous"    # "previous" (the chain's last state), "rest" or "modal" (see start_of)
 
     @property
     def key(self):
@@ -344,8 +344,10 @@ def start_of(solver: str, direction: str, start=None, ship=False) -> str:
     both branches of the bifurcation), "rest" (the scene's ramp from rest) or
     "modal" (SPH only: a layer laid under the modal system's steady wave at
     the same frequency, the modal system itself continued along the chain).
-    Default: "rest" for direction none, else "modal" for the SPH tank (the
-    fewest periods to steady, benchmarks/sph_start.py) and "previous" otherwise."""
+    Default: "rest" for direction none, else "modal" for the SPH tank (its
+    points are independent, like rest's, and follow both modal branches;
+    the periods each start needs: benchmarks/sph_start.py, docs/benchmarks.md)
+    and "previous" otherwise."""
     if start is None:
         return "rest" if direction == "none" else "modal" if solver == "sph" and not ship else "previous"
     if start not in STARTS:
