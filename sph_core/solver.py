@@ -279,16 +279,21 @@ class SPHSolver:
 
     def state(self) -> dict:
         """The whole evolving state as copies: particle arrays S = [x, y, u, v,
-        rho], held kinematics, time and counters. Everything else is rebuilt
+        rho] and masses, held kinematics, time, counters and the energy
+        references of t = 0 (a laid wave has its own). Everything else is rebuilt
         from these at each stage, so restore() makes later steps repeat bit for bit."""
-        return {"S": self.S.copy(), "kin": self.kin.copy(), "t": self.t, "steps": self.steps,
-                "settle_steps": self.settle_steps, "pairs": self.pairs, "dt_min": self.dt_min,
-                "dt_last": self.dt_last, "reflections": self.reflections, "work": self.work}
+        return {"S": self.S.copy(), "mass": self.mass.copy(), "kin": self.kin.copy(), "t": self.t,
+                "steps": self.steps, "settle_steps": self.settle_steps, "pairs": self.pairs, "dt_min": self.dt_min,
+                "dt_last": self.dt_last, "reflections": self.reflections, "work": self.work,
+                "energy0": self._energy0, "potential0": self._potential0}
 
     def restore(self, state: dict) -> None:
         if np.shape(state["S"]) != self.S.shape:
             raise ValueError(f"state holds {np.shape(state['S'])[1]} particles, this solver {self.nf}")
         self.S[:] = state["S"]
+        if "mass" in state:  # a layer laid under a wave has its own masses (lay_wave); older states: the lattice's
+            self.mass[:] = state["mass"]
+            self._energy0, self._potential0 = float(state["energy0"]), float(state["potential0"])
         self.kin[:] = state["kin"]
         self.t = float(state["t"])
         self.steps, self.settle_steps, self.pairs, self.reflections = (

@@ -60,7 +60,9 @@ def test_renormalized_gradient_is_exact_for_a_linear_field():
 def test_density_diffusion_vanishes_for_a_linear_density():
     """With u = 0 the continuity equation reduces to the diffusion term, which
     vanishes pair by pair for a linear density with exact gradients (DESIGN
-    section 5): |drho/dt| below 1e-9 of the term's scale delta eps c0 |grad rho|/eps."""
+    section 5): |drho/dt| below 1e-6 of the term's scale delta eps c0 |grad rho|/eps
+    (round-off of the pair gradients, stored in float32, 6e-8 relative each:
+    measured 2.1e-8; the bump below, where the term must act, gives 0.13 of it)."""
     x, y, rho, vol = block_with_linear_density()
     eps, c0 = 0.02, 10.0
     nl, o = neighbour_sums(x, y, rho, vol, eps)
@@ -70,7 +72,7 @@ def test_density_diffusion_vanishes_for_a_linear_density():
     fluid_rhs(n, nl.start, nl.end, nl.nbr, nl.gx, nl.gy, x, y, z, z, rho, c0**2 * (rho - 1000), vol, o["GX"], o["GY"],
               z, z, 0.1, eps, c0, 0.0, 1000.0, drho, du, dv, np.ones(n), False, o["LAM"])
     scale = 0.1 * eps * c0 * np.hypot(3.0, 7.0) / eps
-    assert np.abs(drho).max() < 1e-9 * scale
+    assert np.abs(drho).max() < 1e-6 * scale
     # and it is not zero for a density bump: the term really diffuses
     bump = rho + 5.0 * np.exp(-((x - 0.12) ** 2 + (y - 0.12) ** 2) / 0.02**2)
     nl, o = neighbour_sums(x, y, bump, vol, eps)
