@@ -469,6 +469,8 @@ def modal_start_points(plan, done, should_stop=None) -> list:
         for spec in chain:
             if spec.key not in done:
                 todo.append(([spec], None if y is None else (None, {"y": y})))
+            if spec is chain[-1]:  # no later point needs its modal state
+                break
             omega = spec.ratio * spec.scene.omega_r
             x = [p * spec.scene.tank.length for p in PROBES]
             y = modal_steady(spec, omega, x, None if y is None else {"y": y}, should_stop)
