@@ -59,18 +59,21 @@ def mm_sph_config(resolution, alpha=0.0):
     return replace(cfg, nu_sph=alpha * cfg.eps * cfg.sound_speed / 8.0)
 
 
-def mm_dam_break(resolution, alpha=0.0):
-    """sph_core run to T = MM_T_END: (T, Z, wall time [s] (construction
-    included), fluid particles, solver). Raises SPHFailure if the run fails."""
+def mm_dam_break(resolution, alpha=0.0, record_steps=4):
+    """sph_core run to T = MM_T_END, the front read every `record_steps`
+    nominal steps (the solver sizes its own steps in between): (T, Z, wall
+    time [s] (construction included), fluid particles, solver). Raises
+    SPHFailure if the run fails."""
     from sph_core import SPHSolver
 
     t0 = time.perf_counter()
     s = SPHSolver(mm_sph_config(resolution, alpha))
     scale = mm_scale()
-    n = int(np.ceil(MM_T_END / scale / s.dt))
+    dt = record_steps * s.dt
+    n = int(np.ceil(MM_T_END / scale / dt))
     T, Z = np.empty(n), np.empty(n)
     for i in range(n):
-        s.advance(i * s.dt, s.dt, np.zeros(9))
-        T[i] = (i + 1) * s.dt * scale
+        s.advance(i * dt, dt, np.zeros(9))
+        T[i] = (i + 1) * dt * scale
         Z[i] = s.S[0].max() / MM_A
     return T, Z, time.perf_counter() - t0, s.nf, s

@@ -36,10 +36,10 @@ def step_time(resolution, threads, steps):
     s.advance(0.0, s.dt, kin)  # warm up
     best = np.inf
     for _ in range(3):
-        t0 = time.perf_counter()
+        t0, first = time.perf_counter(), s.steps
         for k in range(steps):
             s.advance(k * s.dt, s.dt, kin)
-        best = min(best, (time.perf_counter() - t0) / steps)
+        best = min(best, (time.perf_counter() - t0) / (s.steps - first))  # s.dt may take two steps
     return best, s
 
 

@@ -25,10 +25,11 @@ def throughput(resolution, eps_over_dx, threads, steps=60):
     kin = np.zeros(9)
     s.advance(0.0, s.dt, kin)  # compile / warm up
     s.pairs = 0
-    t0 = time.perf_counter()
+    t0, first = time.perf_counter(), s.steps
     for k in range(steps):
         s.advance(k * s.dt, s.dt, kin)
     wall = time.perf_counter() - t0
+    steps = s.steps - first  # an interval of s.dt takes two steps once the liquid moves
     return {"resolution": resolution, "eps_over_dx": eps_over_dx, "threads": threads,
             "fluid_particles": s.nf, "ghost_particles": s.ng, "steps": steps,
             "wall_s": wall, "particle_steps_per_s": s.nf * steps / wall,

@@ -95,9 +95,12 @@ def _rao(name, settings, out, scheduler, metrics, times):
 
 def lockstep(scene, t_end, snap_times=(), probe=0.95, profile_points=49, probes=(), record_dt=0.02):
     """SPH and modal driven by the same kinematics to t_end. Returns the time
-    series of eta at x/L = probe (both, every ~record_dt) and of SPH eta at
-    x/L = probes ("sph_probes", one column each) and, at each snap time, the
-    particles with their pressure, the modal profile and the SPH surface profile."""
+    series of eta at x/L = probe (both, every record_dt and at each snap time)
+    and of SPH eta at x/L = probes ("sph_probes", one column each) and, at each
+    snap time, the particles with their pressure, the modal profile and the SPH
+    surface profile. Between two records the SPH takes its own steps and the
+    modal system sub-steps of at most the SPH's nominal step, the kinematics
+    exact at each step's start."""
     from modal_core import ModalSolver
     from motion import Motion
     from sph_core import SPHFailure, SPHSolver
@@ -107,39 +110,39 @@ def lockstep(scene, t_end, snap_times=(), probe=0.95, profile_points=49, probes=
     xs = np.concatenate([[probe * L], np.asarray(probes, dtype=float) * L])
     sph = SPHSolver(sph_config(scene), np.concatenate([xs, grid]))
     modal, motion = ModalSolver(modal_config(scene)), Motion(scene.motion_config())
-    h = sph.dt
-    n = int(math.ceil(t_end / h))
-    every = max(1, int(round(record_dt / h)))
+    snap_times = sorted(t for t in snap_times if t <= t_end)
+    nodes = np.unique(np.concatenate([np.arange(0.0, t_end, record_dt), snap_times, [t_end]]))
+    nodes = nodes[np.concatenate([[True], np.diff(nodes) > 1e-9])]
     t_rec, e_sph, e_modal, e_probes, snaps = [], [], [], [], []
 
     def snap(t, eta, valid):
         return {"t": t, "x": sph.S[0].copy(), "y": sph.S[1].copy(), "p": sph.snapshot()["p"], "grid": grid,
                 "modal": modal.elevation(grid) if valid else None, "sph": eta[xs.size:].copy()}
 
-    pending = sorted(snap_times)
+    pending = list(snap_times)
     failure = ""
-    for k in range(n + 1):
-        t = k * h
-        if k % every == 0 or (pending and t >= pending[0] - 0.5 * h):
-            eta = sph.elevations()
-            valid = modal.validity().ok
-            t_rec.append(t)
-            e_sph.append(eta[0])
-            e_probes.append(eta[1:xs.size].copy())
-            e_modal.append(modal.elevation([probe * L])[0] if valid else np.nan)
-            if pending and t >= pending[0] - 0.5 * h:
-                pending.pop(0)
-                snaps.append(snap(t, eta, valid))
-        if k == n:
+    for k, t in enumerate(nodes):
+        eta = sph.elevations()
+        valid = modal.validity().ok
+        t_rec.append(t)
+        e_sph.append(eta[0])
+        e_probes.append(eta[1:xs.size].copy())
+        e_modal.append(modal.elevation([probe * L])[0] if valid else np.nan)
+        if pending and t >= pending[0] - 1e-9:
+            pending.pop(0)
+            snaps.append(snap(t, eta, valid))
+        if k + 1 == nodes.size:
             break
-        kin = motion(t)
+        dt = nodes[k + 1] - t
         try:
-            sph.advance(t, h, kin)
+            sph.advance(t, dt, motion)
         except SPHFailure as exc:  # keep the state it failed in as the last panel
             failure = str(exc)
             snaps.append(snap(sph.t, sph.elevations(), modal.validity().ok))
             break
-        modal.advance(t, h, kin)
+        m = int(math.ceil(dt / sph.dt - 1e-9))
+        for j in range(m):
+            modal.advance(t + j * dt / m, dt / m, motion(t + j * dt / m))
     return {"t": np.array(t_rec), "sph": np.array(e_sph), "modal": np.array(e_modal), "snaps": snaps,
             "sph_probes": np.array(e_probes).reshape(len(t_rec), len(probes)),
             "failure": failure, "particles": sph.nf, "t_reached": sph.t}

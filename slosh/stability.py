@@ -149,25 +149,24 @@ def run_sph(case: Case, scene) -> Outcome:
     solver = SPHSolver(sph_config(scene), [p * scene.tank.length for p in scene.probes])
     mass0, nf = solver.mass.copy(), solver.nf
     T = _period(scene)
-    n = int(math.ceil((case.seconds or case.periods * T) / solver.dt))
-    every = max(1, int(round(min(T, n * solver.dt) / 20 / solver.dt)))
+    t_end = case.seconds or case.periods * T
+    n = int(math.ceil(t_end / min(T / 20, t_end / 20) - 1e-9))  # 20 readings a period, or 20 in all
+    dt = t_end / n  # the solver divides each reading interval into its own steps
     energy, eta95 = [], []
     excess = 0.0
     try:
         for i in range(n):
-            t = i * solver.dt
-            solver.advance(t, solver.dt, motion(t))
-            if (i + 1) % every == 0 or i + 1 == n:
-                d = solver.diagnostics()
-                eta = solver.elevations()
-                energy.append(d["kinetic_energy"] + d["potential_energy"])
-                excess = max(excess, d["energy_excess"])
-                out.mach = max(out.mach, d["mach"])
-                eta95.append(eta[0])
-                out.max_eta_over_h = max(out.max_eta_over_h, float(np.abs(eta).max() / scene.fluid.depth))
-            out.seconds = t + solver.dt
+            solver.advance(i * dt, dt, motion)
+            d = solver.diagnostics()
+            eta = solver.elevations()
+            energy.append(d["kinetic_energy"] + d["potential_energy"])
+            excess = max(excess, d["energy_excess"])
+            out.mach = max(out.mach, d["mach"])
+            eta95.append(eta[0])
+            out.max_eta_over_h = max(out.max_eta_over_h, float(np.abs(eta).max() / scene.fluid.depth))
+            out.seconds = (i + 1) * dt
     except SPHFailure as exc:
-        out.completed, out.message = False, str(exc)
+        out.completed, out.message, out.seconds = False, str(exc), solver.t
         out.finite = bool(np.all(np.isfinite(solver.S)))
         L, H = scene.tank.length, scene.tank.height
         x, y = solver.S[0], solver.S[1]

@@ -228,12 +228,17 @@ class SPHSolver:
     # --- time stepping ---------------------------------------------------
     def advance(self, t: float, dt: float, kin, kin_end=None) -> None:
         """Advance from t to t + dt with the kinematics kin (at t) held, or,
-        given kin_end at t + dt, linear in time between them (taken at each SPH
-        step's start), in RK4 steps each sized at its start by the state
-        (timestep.stable_step) and shortened so that the interval is divided
-        evenly: the last one ends exactly on t + dt. Raises SPHFailure (state kept)."""
-        kin_start = np.array(kin, dtype=float)
-        ramp = None if kin_end is None else np.asarray(kin_end, dtype=float) - kin_start
+        given kin_end at t + dt, linear in time between them, or, for a
+        callable kin(time), exact at each SPH step's start; in RK4 steps each
+        sized at its start by the state (timestep.stable_step) and shortened so
+        that the interval is divided evenly: the last one ends exactly on
+        t + dt. A caller that knows the motion passes it as a callable over
+        its whole output interval: intervals of one nominal step self.dt would
+        be split in two as soon as the liquid moves (c0 + max|u| > c0).
+        Raises SPHFailure (state kept)."""
+        at = kin if callable(kin) else None
+        kin_start = np.array(kin(t) if at else kin, dtype=float)
+        ramp = None if kin_end is None or at else np.asarray(kin_end, dtype=float) - kin_start
         self.kin[:] = kin_start
         self._set_wall_force()
         c = self.cfg
@@ -254,8 +259,8 @@ class SPHSolver:
             return remaining if last else remaining / n
 
         while not last:
-            if ramp is not None and done > 0.0:
-                self.kin[:] = kin_start + ramp * (done / dt)
+            if done > 0.0 and (ramp is not None or at):
+                self.kin[:] = at(t + done) if at else kin_start + ramp * (done / dt)
                 self._set_wall_force()
             h, work = self.rk.step(self.S, 0.0, self.rhs, size)
             if c.shifting:
@@ -272,8 +277,8 @@ class SPHSolver:
                          f"; first particle {first} at ({self.S[0, first]:.5g}, {self.S[1, first]:.5g}) m")
                 raise SPHFailure(f"at t = {self.t:.6g} s: {outside} particle(s) outside the tank, "
                                  f"{bad} non-finite value(s){where}")
-        if ramp is not None:
-            self.kin[:] = kin_start + ramp  # the loads and probes at t + dt see its kinematics
+        if ramp is not None or at:
+            self.kin[:] = at(t + dt) if at else kin_start + ramp  # the loads and probes at t + dt see its kinematics
             self._set_wall_force()
         self.t = t + dt
 

@@ -16,8 +16,9 @@ SAMPLES_PER_PERIOD = 40  # probe readings per period for the extremes (cf. 0.01 
 
 class SPHPeriods:
     """period() -> (extremes (n_probes, 2): max, min of eta [m] over the period,
-    code 0, or 1 once the SPH run failed). The SPH step divides the period
-    (n = ceil(T/dt) equal steps); the kinematics are exact at each step's start."""
+    code 0, or 1 once the SPH run failed). The probes are read `samples` times
+    a period, at equal intervals that the solver divides into its own steps
+    (sized by the state); the kinematics are exact at each step's start."""
 
     def __init__(self, cfg: SPHConfig, motion: MotionConfig, omega: float, probes_x, state0=None,
                  samples=SAMPLES_PER_PERIOD, wave=None):
@@ -29,24 +30,21 @@ class SPHPeriods:
             self.solver.lay_wave(*wave)
         self.motion = Motion(sway_at(motion, omega, warm))
         self.T = 2.0 * np.pi / omega
-        self.n = int(np.ceil(self.T / self.solver.dt))
-        self.every = max(1, self.n // samples)
+        self.samples = samples
         self.t = 0.0
         self.failed = None
 
     def period(self):
-        s, h = self.solver, self.T / self.n
+        s, h = self.solver, self.T / self.samples
         ext = np.array([[-np.inf, np.inf]] * s.probes_x.size)
         if self.failed:
             return ext, 1
         try:
-            for k in range(self.n):
-                t = self.t + k * h
-                s.advance(t, h, self.motion(t))
-                if (k + 1) % self.every == 0 or k + 1 == self.n:
-                    eta = s.elevations()
-                    ext[:, 0] = np.maximum(ext[:, 0], eta)
-                    ext[:, 1] = np.minimum(ext[:, 1], eta)
+            for k in range(self.samples):
+                s.advance(self.t + k * h, h, self.motion)
+                eta = s.elevations()
+                ext[:, 0] = np.maximum(ext[:, 0], eta)
+                ext[:, 1] = np.minimum(ext[:, 1], eta)
         except SPHFailure as exc:
             self.failed = str(exc)
             return ext, 1

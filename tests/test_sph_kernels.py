@@ -131,6 +131,33 @@ def test_steps_are_sized_by_the_flow_and_land_on_the_interval():
     assert s.t == 7.3 * s.dt and s.steps >= 8 and s.dt_min <= 7.3 * s.dt / 8
 
 
+def test_callable_kinematics_are_held_over_each_step_from_its_start():
+    """advance(t, dt, kin) with kin a function of time: the same numbers, to
+    round-off, as one advance per step with kin(step start) held; the interval is divided
+    by the state's steps, not one call per nominal step (which a moving liquid
+    splits in two), and the loads at t + dt see kin(t + dt)."""
+    cfg = SPHConfig(length=0.4, height=0.2, depth=0.05, breadth=0.1, resolution=8)
+    a, b = SPHSolver(cfg), SPHSolver(cfg)
+    calls = []
+
+    def kin(t):
+        calls.append(t)
+        k = np.zeros(9)
+        k[2] = 2.0 * np.sin(10.0 * t)
+        return k
+
+    a.advance(0.0, 12.0 * a.dt, kin)
+    starts, end = calls[:-1], calls[-1]
+    assert end == 12.0 * a.dt and len(starts) == a.steps < 24
+    assert a.kin[2] == kin(end)[2]
+    for t0, t1 in zip(starts, starts[1:] + [end]):
+        b.advance(t0, t1 - t0, kin(t0))
+    assert b.steps == a.steps
+    rel = np.abs(a.S - b.S).max(axis=1) / np.abs(a.S).max(axis=1)
+    print("MEASURED callable against held kinematics, per state row:", rel)
+    assert rel.max() < 1e-12  # measured 5e-14: the step lengths differ in their last bit
+
+
 def test_compression_energy_is_the_integral_of_p_over_rho_squared():
     """timestep.internal_energy: sum m c0^2 (ln(rho/rho0) + rho0/rho - 1) against a
     quadrature of int p/rho^2 drho for p = c0^2 (rho - rho0) (II.1), 1e-10."""
