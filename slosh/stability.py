@@ -150,7 +150,7 @@ def run_sph(case: Case, scene) -> Outcome:
     mass0, nf = solver.mass.copy(), solver.nf
     T = _period(scene)
     t_end = case.seconds or case.periods * T
-    n = int(math.ceil(t_end / min(T / 20, t_end / 20) - 1e-9))  # 20 readings a period, or 20 in all
+    n = max(20, int(math.ceil(20 * t_end / T - 1e-9)))  # 20 readings a period, at least 20 in all
     dt = t_end / n  # the solver divides each reading interval into its own steps
     energy, eta95 = [], []
     excess = 0.0

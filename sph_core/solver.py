@@ -79,6 +79,19 @@ def shepard(start, end, nbr, wij, field, VOL, out):
         out[q] = num / den if den > 0.0 else 0.0
 
 
+def _kinematics_after(t, dt, kin, kin_end):
+    """The kinematics `done` seconds into the interval [t, t + dt] of
+    SPHSolver.advance: kin(t + done) for a callable kin, kin + (kin_end - kin)
+    done/dt given kin_end, or None where kin is held over the interval."""
+    if callable(kin):
+        return lambda done: kin(t + done)
+    if kin_end is None:
+        return None
+    start = np.array(kin, dtype=float)
+    ramp = np.asarray(kin_end, dtype=float) - start
+    return lambda done: start + ramp * (done / dt)
+
+
 class SPHSolver:
     def __init__(self, cfg: SPHConfig, probes_x=()):
         if cfg.walls not in ("mirror", "ghosts"):
@@ -236,11 +249,9 @@ class SPHSolver:
         its whole output interval: intervals of one nominal step self.dt would
         be split in two as soon as the liquid moves (c0 + max|u| > c0).
         Raises SPHFailure (state kept)."""
-        at = kin if callable(kin) else None
-        kin_start = np.array(kin(t) if at else kin, dtype=float)
-        ramp = None if kin_end is None or at else np.asarray(kin_end, dtype=float) - kin_start
-        self.kin[:] = kin_start
+        self.kin[:] = kin(t) if callable(kin) else kin
         self._set_wall_force()
+        after = _kinematics_after(t, dt, kin, kin_end)  # elapsed time -> kinematics; None: held
         c = self.cfg
         done = 0.0
         last = False
@@ -259,8 +270,8 @@ class SPHSolver:
             return remaining if last else remaining / n
 
         while not last:
-            if done > 0.0 and (ramp is not None or at):
-                self.kin[:] = at(t + done) if at else kin_start + ramp * (done / dt)
+            if done > 0.0 and after is not None:
+                self.kin[:] = after(done)
                 self._set_wall_force()
             h, work = self.rk.step(self.S, 0.0, self.rhs, size)
             if c.shifting:
@@ -277,8 +288,8 @@ class SPHSolver:
                          f"; first particle {first} at ({self.S[0, first]:.5g}, {self.S[1, first]:.5g}) m")
                 raise SPHFailure(f"at t = {self.t:.6g} s: {outside} particle(s) outside the tank, "
                                  f"{bad} non-finite value(s){where}")
-        if ramp is not None or at:
-            self.kin[:] = at(t + dt) if at else kin_start + ramp  # the loads and probes at t + dt see its kinematics
+        if after is not None:
+            self.kin[:] = after(dt)  # the loads and probes at t + dt see its kinematics
             self._set_wall_force()
         self.t = t + dt
 
