@@ -38,11 +38,17 @@ def block_with_linear_density(n=24, dx=0.01, grad=(3.0, -7.0), rho0=1000.0):
 def neighbour_sums(x, y, rho, vol, eps):
     n = x.size
     grid = CellGrid(-0.1, -0.1, 0.4, 0.4, eps, n).bin(x, y)
-    nl = NeighbourList(n, eps, gradients=True).build(x, y, x, y, grid)
+    nl = NeighbourList(n, eps, gradients=True, half=True).build(x, y, x, y, grid)
     out = {k: np.zeros(n) for k in ("GX", "GY", "LAM", "L11", "L12", "L21", "L22")}
-    renormalize(n, nl.start, nl.end, nl.nbr, nl.gx, nl.gy, x, y, rho, vol, out["GX"], out["GY"], out["LAM"],
-                out["L11"], out["L12"], out["L21"], out["L22"])
-    return nl, out
+    out["A"] = np.zeros((6, n))
+    renormalize(n, *strips(grid), nl.start, nl.end, nl.nbr, nl.gx, nl.gy, x, y, rho, vol, out["A"], out["GX"],
+                out["GY"], out["LAM"], out["L11"], out["L12"], out["L21"], out["L22"])
+    return grid, nl, out
+
+
+def strips(grid):
+    """The half list's strip arguments of the pair kernels."""
+    return grid.strips, grid.schedule, grid.n_even, grid.order
 
 
 def test_renormalized_gradient_is_exact_for_a_linear_field():
@@ -50,7 +56,7 @@ def test_renormalized_gradient_is_exact_for_a_linear_field():
     gradient at every particle with a regular matrix, the block's edges included
     (round-off: 1e-9 relative)."""
     x, y, rho, vol = block_with_linear_density()
-    nl, o = neighbour_sums(x, y, rho, vol, 0.02)
+    _, nl, o = neighbour_sums(x, y, rho, vol, 0.02)
     assert np.allclose(o["GX"], 3.0, rtol=1e-9) and np.allclose(o["GY"], -7.0, rtol=1e-9)
     inner = (x > 0.06) & (x < 0.18) & (y > 0.06) & (y < 0.18)
     corner = (x < 0.015) & (y < 0.015)
@@ -65,20 +71,94 @@ def test_density_diffusion_vanishes_for_a_linear_density():
     measured 2.1e-8; the bump below, where the term must act, gives 0.13 of it)."""
     x, y, rho, vol = block_with_linear_density()
     eps, c0 = 0.02, 10.0
-    nl, o = neighbour_sums(x, y, rho, vol, eps)
+    grid, nl, o = neighbour_sums(x, y, rho, vol, eps)
     n = x.size
     z = np.zeros(n)
     drho, du, dv = np.zeros(n), np.zeros(n), np.zeros(n)
-    fluid_rhs(n, nl.start, nl.end, nl.nbr, nl.gx, nl.gy, x, y, z, z, rho, c0**2 * (rho - 1000), vol, o["GX"], o["GY"],
-              z, z, 0.1, eps, c0, 0.0, 1000.0, drho, du, dv, np.ones(n), False, o["LAM"])
+    fluid_rhs(n, *strips(grid), nl.start, nl.end, nl.nbr, nl.gx, nl.gy, x, y, z, z, rho, c0**2 * (rho - 1000), vol,
+              o["GX"], o["GY"], z, z, 0.1, eps, c0, 0.0, 1000.0, drho, du, dv, np.ones(n), False, o["LAM"], o["A"])
     scale = 0.1 * eps * c0 * np.hypot(3.0, 7.0) / eps
     assert np.abs(drho).max() < 1e-6 * scale
     # and it is not zero for a density bump: the term really diffuses
     bump = rho + 5.0 * np.exp(-((x - 0.12) ** 2 + (y - 0.12) ** 2) / 0.02**2)
-    nl, o = neighbour_sums(x, y, bump, vol, eps)
-    fluid_rhs(n, nl.start, nl.end, nl.nbr, nl.gx, nl.gy, x, y, z, z, bump, c0**2 * (bump - 1000), vol, o["GX"], o["GY"],
-              z, z, 0.1, eps, c0, 0.0, 1000.0, drho, du, dv, np.ones(n), False, o["LAM"])
+    grid, nl, o = neighbour_sums(x, y, bump, vol, eps)
+    fluid_rhs(n, *strips(grid), nl.start, nl.end, nl.nbr, nl.gx, nl.gy, x, y, z, z, bump, c0**2 * (bump - 1000),
+              vol, o["GX"], o["GY"], z, z, 0.1, eps, c0, 0.0, 1000.0, drho, du, dv, np.ones(n), False, o["LAM"],
+              o["A"])
     assert drho[np.argmax(bump)] < -1.0
+
+
+def direct_sums(x, y, u, v, rho, p, vol, eps, delta, c0, alpha, rho0):
+    """Eq. II.1 and the renormalization summed over every pair of a free block
+    (no walls, no body force) in double precision, by dense matrices."""
+    rx, ry = x[None, :] - x[:, None], y[None, :] - y[:, None]   # r_j - r_i, row i
+    r = np.hypot(rx, ry)
+    q = r / eps
+    f = np.where(q < 2.0, -35.0 / (4.0 * np.pi * eps**4) * (1.0 - 0.5 * q) ** 3, 0.0)
+    np.fill_diagonal(f, 0.0)
+    gx, gy = -f * rx * vol[None, :], -f * ry * vol[None, :]    # grad_i W_ij V_j
+    m = np.array([[(gx * rx).sum(1), (gx * ry).sum(1)], [(gy * rx).sum(1), (gy * ry).sum(1)]])
+    drho = rho[None, :] - rho[:, None]
+    sx, sy = (drho * gx).sum(1), (drho * gy).sum(1)
+    det = m[0, 0] * m[1, 1] - m[0, 1] * m[1, 0]
+    GX, GY = (m[1, 1] * sx - m[0, 1] * sy) / det, (-m[1, 0] * sx + m[0, 0] * sy) / det
+    inv_r2 = np.where(r > 0.0, 1.0 / np.where(r > 0.0, r, 1.0) ** 2, 0.0)
+    ux, uy = u[None, :] - u[:, None], v[None, :] - v[:, None]
+    psi_x = 2.0 * drho * rx * inv_r2 - (GX[:, None] + GX[None, :])
+    psi_y = 2.0 * drho * ry * inv_r2 - (GY[:, None] + GY[None, :])
+    pi = (ux * rx + uy * ry) * inv_r2
+    pp = p[:, None] + p[None, :]
+    d_rho = -rho * (ux * gx + uy * gy).sum(1) + delta * eps * c0 * (psi_x * gx + psi_y * gy).sum(1)
+    kv = alpha * eps * c0 * rho0
+    du = (-(pp * gx).sum(1) + kv * (pi * gx).sum(1)) / rho
+    dv = (-(pp * gy).sum(1) + kv * (pi * gy).sum(1)) / rho
+    return GX, GY, d_rho, du, dv
+
+
+def test_half_list_sums_match_the_direct_double_sum_of_eq_II_1():
+    """renormalize and fluid_rhs over the half list (each pair evaluated once for
+    both particles) against the dense double sum over all pairs, on a
+    disordered block with random velocities and densities: within 1e-6 of
+    each field's largest value (the lists' float32 gradients, 6e-8 relative a
+    pair, over ~20 pairs; measured 3e-8). The pair forces cancel: total
+    momentum change below 1e-6 of sum |m du| (measured ~1e-8)."""
+    x, y, rho, vol = block_with_linear_density()
+    n, eps, c0 = x.size, 0.02, 10.0
+    rng = np.random.default_rng(3)
+    u, v = rng.normal(0.0, 0.1, n), rng.normal(0.0, 0.1, n)
+    rho = rho + rng.normal(0.0, 1.0, n)
+    p = c0**2 * (rho - 1000.0)
+    grid, nl, o = neighbour_sums(x, y, rho, vol, eps)
+    drho, du, dv, z = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
+    fluid_rhs(n, *strips(grid), nl.start, nl.end, nl.nbr, nl.gx, nl.gy, x, y, u, v, rho, p, vol, o["GX"], o["GY"],
+              z, z, 0.1, eps, c0, 0.05, 1000.0, drho, du, dv, np.ones(n), False, o["LAM"], o["A"])
+    want = direct_sums(x, y, u, v, rho, p, vol, eps, 0.1, c0, 0.05, 1000.0)
+    got = (o["GX"], o["GY"], drho, du, dv)
+    err = [np.abs(g - w_).max() / np.abs(w_).max() for g, w_ in zip(got, want)]
+    print("MEASURED half list against the direct sum (GX, GY, drho, du, dv):", err)
+    assert max(err) < 1e-6
+    m = rho * vol
+    assert abs(np.sum(m * du)) < 1e-6 * np.sum(np.abs(m * du))
+    assert abs(np.sum(m * dv)) < 1e-6 * np.sum(np.abs(m * dv))
+
+
+def test_sums_do_not_depend_on_the_thread_count():
+    """The half list's strips of one parity never share a particle, so the
+    right-hand side is the same bit for bit on one thread and on all."""
+    import numba
+
+    cfg = SPHConfig(length=0.4, height=0.2, depth=0.05, breadth=0.1, resolution=8)
+    s = SPHSolver(cfg)
+    s.S[2] = 0.1 * np.sin(7.0 * s.S[0])
+    s.S[4] += np.random.default_rng(5).normal(0.0, 0.5, s.nf)
+    threads = numba.get_num_threads()
+    d = []
+    for t in (1, threads):
+        numba.set_num_threads(t)
+        s.rhs(s.S, s.D)
+        d.append(s.D.copy())
+    numba.set_num_threads(threads)
+    assert np.array_equal(d[0], d[1])
 
 
 def test_mass_is_exact_and_particles_are_kept():
