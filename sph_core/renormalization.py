@@ -5,11 +5,7 @@ near-singular, at isolated particles), <grad rho>_i = L_i sum_j (rho_j - rho_i)
 grad_i W_ij V_j. Written with grad W first so that <grad rho> is exact for a
 linear density field (DESIGN writes the transpose; the two share eigenvalues).
 lambda_i, the smallest eigenvalue of the symmetric part of M_i, is the
-free-surface indicator of Marrone et al. (2010): ~1 inside, small at the surface.
-
-Over the fluid's half list (sph_core.neighbours): with grad_j W_ji = -grad_i W_ij
-and r_i - r_j = -(r_j - r_i), a fluid pair adds grad_i W_ij (x) (r_j - r_i) and
-(rho_j - rho_i) grad_i W_ij to both particles, times V_j for i and V_i for j."""
+free-surface indicator of Marrone et al. (2010): ~1 inside, small at the surface."""
 
 import numba as nb
 import numpy as np
@@ -18,53 +14,29 @@ SINGULAR = 0.05  # |det M| below this: no renormalization (isolated particles, s
 
 
 @nb.njit(cache=True, parallel=True)
-def renormalize(nf, strips, schedule, n_even, order, start, end, nbr, gx, gy, X, Y, R, VOL, A,
-                GX, GY, LAM, L11, L12, L21, L22):
+def renormalize(nf, start, end, nbr, gx, gy, X, Y, R, VOL, GX, GY, LAM, L11, L12, L21, L22):
     """Fill GX, GY (<grad rho>) and LAM (lambda) for the fluid particles i < nf,
-    and keep L_i (L11.. L22) for the free-surface normal. The half list's
-    strips (strips, schedule, n_even, order: neighbours.CellGrid) are summed
-    even ones first, then odd ones; A (6, nf) holds the sums."""
+    and keep L_i (L11.. L22) for the free-surface normal."""
     for i in nb.prange(nf):
-        for c in range(6):
-            A[c, i] = 0.0
-    for lo, hi in ((0, n_even), (n_even, schedule.size)):
-        for q in nb.prange(hi - lo):
-            s = schedule[lo + q]
-            for m in range(strips[s], strips[s + 1]):
-                i = order[m]
-                xi, yi, ri, vi = X[i], Y[i], R[i], VOL[i]
-                m11 = m12 = m21 = m22 = sx = sy = 0.0
-                for k in range(start[m], end[m]):
-                    j = nbr[k]
-                    rx = X[j] - xi
-                    ry = Y[j] - yi
-                    t11 = gx[k] * rx
-                    t12 = gx[k] * ry
-                    t21 = gy[k] * rx
-                    t22 = gy[k] * ry
-                    dr = R[j] - ri
-                    vj = VOL[j]
-                    m11 += t11 * vj
-                    m12 += t12 * vj
-                    m21 += t21 * vj
-                    m22 += t22 * vj
-                    sx += dr * gx[k] * vj
-                    sy += dr * gy[k] * vj
-                    if j < nf:
-                        A[0, j] += t11 * vi
-                        A[1, j] += t12 * vi
-                        A[2, j] += t21 * vi
-                        A[3, j] += t22 * vi
-                        A[4, j] += dr * gx[k] * vi
-                        A[5, j] += dr * gy[k] * vi
-                A[0, i] += m11
-                A[1, i] += m12
-                A[2, i] += m21
-                A[3, i] += m22
-                A[4, i] += sx
-                A[5, i] += sy
-    for i in nb.prange(nf):
-        m11, m12, m21, m22, sx, sy = A[0, i], A[1, i], A[2, i], A[3, i], A[4, i], A[5, i]
+        m11 = 0.0
+        m12 = 0.0
+        m21 = 0.0
+        m22 = 0.0
+        sx = 0.0
+        sy = 0.0
+        for k in range(start[i], end[i]):
+            j = nbr[k]
+            rx = X[j] - X[i]
+            ry = Y[j] - Y[i]
+            vx = gx[k] * VOL[j]
+            vy = gy[k] * VOL[j]
+            m11 += vx * rx
+            m12 += vx * ry
+            m21 += vy * rx
+            m22 += vy * ry
+            dr = R[j] - R[i]
+            sx += dr * vx
+            sy += dr * vy
         det = m11 * m22 - m12 * m21
         if abs(det) > SINGULAR:
             a11, a12, a21, a22 = m22 / det, -m12 / det, -m21 / det, m11 / det

@@ -134,9 +134,7 @@ class SPHSolver:
         self.LAM, self.L11, self.L12, self.L21, self.L22 = (np.zeros(nf) for _ in range(5))
         self.DRX, self.DRY = np.zeros(nf), np.zeros(nf)  # particle shifts (sph.shifting)
         self.grid = CellGrid(*box, nf)                                  # fluid: sorted at every stage
-        self.nl_fluid = NeighbourList(nf, cfg.eps, gradients=True, half=True)  # each fluid pair once
-        self.nl_full = NeighbourList(nf, cfg.eps, gradients=True)  # both ways: free surface, shifting
-        self.A = np.zeros((6, nf))  # pair sums of the half list
+        self.nl_fluid = NeighbourList(nf, cfg.eps, gradients=True)
         self.probes_x = np.asarray(probes_x, dtype=float)
         self.qx, self.qy, self.kappa, self.n_per_probe = probe_samples(
             self.probes_x, cfg.length, cfg.height, lat.dx_y, cfg.eps)
@@ -217,9 +215,8 @@ class SPHSolver:
                           self.FXW, self.FYW, c.density, self.c0, self.PW)
             self.pairs += m.pairs
         f = self.nl_fluid.build(self.X[:nf], self.Y[:nf], self.X, self.Y, self.grid, self.wall_grid)
-        g = self.grid
-        renormalize(nf, g.strips, g.schedule, g.n_even, g.order, f.start, f.end, f.nbr, f.gx, f.gy, self.X, self.Y,
-                    self.R, self.VOL, self.A, self.GX, self.GY, self.LAM, self.L11, self.L12, self.L21, self.L22)
+        renormalize(nf, f.start, f.end, f.nbr, f.gx, f.gy, self.X, self.Y, self.R, self.VOL, self.GX, self.GY,
+                    self.LAM, self.L11, self.L12, self.L21, self.L22)
         if self.mirror:
             image_gradients(nf, self.ni, self.src, self.FLX, self.FLY, self.FWX, self.FWY, self.R, self.c0,
                             self.GX, self.GY)
@@ -231,10 +228,10 @@ class SPHSolver:
         c, nf = self.cfg, self.nf
         self._prepare(s)
         body_force(self.kin, s[0], s[1], s[2], s[3], c.axis[0], c.axis[1], c.g, c.with_roll, self.FX, self.FY)
-        f, g = self.nl_fluid, self.grid
-        fluid_rhs(nf, g.strips, g.schedule, g.n_even, g.order, f.start, f.end, f.nbr, f.gx, f.gy, self.X, self.Y,
-                  self.U, self.V, self.R, self.P, self.VOL, self.GX, self.GY, self.FX, self.FY, c.delta, c.eps,
-                  self.c0, c.alpha, c.density, d[4], d[2], d[3], self.PW, c.shifting, self.LAM, self.A)
+        f = self.nl_fluid
+        fluid_rhs(nf, f.start, f.end, f.nbr, f.gx, f.gy, self.X, self.Y, self.U, self.V, self.R, self.P, self.VOL,
+                  self.GX, self.GY, self.FX, self.FY, c.delta, c.eps, self.c0, c.alpha, c.density,
+                  d[4], d[2], d[3], self.PW, c.shifting, self.LAM)
         if not self.mirror:
             add_wall_guard(nf, s[0], s[1], c.length, c.height, self.lattice.dx_y, self.c0, d[2], d[3])
         d[0, :] = s[2]
@@ -263,8 +260,8 @@ class SPHSolver:
             nonlocal last
             remaining = dt - done
             h_max, u_max = stable_step(self.S, k1, c.eps, self.c0, c.nu_sph, c.cfl)
-            if c.shifting:  # from the cells of the step's start (stage 1)
-                f = self._full_list()
+            if c.shifting:  # from the lists of the step's start (stage 1)
+                f = self.nl_fluid
                 shift_vectors(self.nf, f.start, f.end, f.nbr, f.gx, f.gy, self.X, self.Y, self.VOL, self.LAM,
                               self.L11, self.L12, self.L21, self.L22, c.eps, self.lattice.dx_y, c.cfl,
                               u_max / self.c0, self.DRX, self.DRY)
@@ -356,16 +353,10 @@ class SPHSolver:
         return liquid_loads(self.S[0], self.S[1], self.mass, self.FX, self.FY, self.D[2], self.D[3],
                             c.axis[0], c.axis[1], c.breadth)
 
-    def _full_list(self) -> NeighbourList:
-        """Every fluid particle's fluid and wall neighbours, both ways, from the
-        cells of the last stage."""
-        nf = self.nf
-        return self.nl_full.build(self.X[:nf], self.Y[:nf], self.X, self.Y, self.grid, self.wall_grid)
-
     def free_surface(self) -> np.ndarray:
         """Free-surface flag of each fluid particle (Marrone et al. 2010)."""
         self._observe()
-        f = self._full_list()
+        f = self.nl_fluid
         flag = np.zeros(self.nf, dtype=np.bool_)
         detect_free_surface(self.nf, f.start, f.end, f.nbr, f.gx, f.gy, self.X, self.Y, self.VOL, self.LAM,
                             self.L11, self.L12, self.L21, self.L22, self.cfg.eps, flag)

@@ -38,17 +38,11 @@ def block_with_linear_density(n=24, dx=0.01, grad=(3.0, -7.0), rho0=1000.0):
 def neighbour_sums(x, y, rho, vol, eps):
     n = x.size
     grid = CellGrid(-0.1, -0.1, 0.4, 0.4, eps, n).bin(x, y)
-    nl = NeighbourList(n, eps, gradients=True, half=True).build(x, y, x, y, grid)
+    nl = NeighbourList(n, eps, gradients=True).build(x, y, x, y, grid)
     out = {k: np.zeros(n) for k in ("GX", "GY", "LAM", "L11", "L12", "L21", "L22")}
-    out["A"] = np.zeros((6, n))
-    renormalize(n, *strips(grid), nl.start, nl.end, nl.nbr, nl.gx, nl.gy, x, y, rho, vol, out["A"], out["GX"],
-                out["GY"], out["LAM"], out["L11"], out["L12"], out["L21"], out["L22"])
-    return grid, nl, out
-
-
-def strips(grid):
-    """The half list's strip arguments of the pair kernels."""
-    return grid.strips, grid.schedule, grid.n_even, grid.order
+    renormalize(n, nl.start, nl.end, nl.nbr, nl.gx, nl.gy, x, y, rho, vol, out["GX"], out["GY"], out["LAM"],
+                out["L11"], out["L12"], out["L21"], out["L22"])
+    return nl, out
 
 
 def test_renormalized_gradient_is_exact_for_a_linear_field():
@@ -56,7 +50,7 @@ def test_renormalized_gradient_is_exact_for_a_linear_field():
     gradient at every particle with a regular matrix, the block's edges included
     (round-off: 1e-9 relative)."""
     x, y, rho, vol = block_with_linear_density()
-    _, nl, o = neighbour_sums(x, y, rho, vol, 0.02)
+    nl, o = neighbour_sums(x, y, rho, vol, 0.02)
     assert np.allclose(o["GX"], 3.0, rtol=1e-9) and np.allclose(o["GY"], -7.0, rtol=1e-9)
     inner = (x > 0.06) & (x < 0.18) & (y > 0.06) & (y < 0.18)
     corner = (x < 0.015) & (y < 0.015)
@@ -71,20 +65,19 @@ def test_density_diffusion_vanishes_for_a_linear_density():
     measured 2.1e-8; the bump below, where the term must act, gives 0.13 of it)."""
     x, y, rho, vol = block_with_linear_density()
     eps, c0 = 0.02, 10.0
-    grid, nl, o = neighbour_sums(x, y, rho, vol, eps)
+    nl, o = neighbour_sums(x, y, rho, vol, eps)
     n = x.size
     z = np.zeros(n)
     drho, du, dv = np.zeros(n), np.zeros(n), np.zeros(n)
-    fluid_rhs(n, *strips(grid), nl.start, nl.end, nl.nbr, nl.gx, nl.gy, x, y, z, z, rho, c0**2 * (rho - 1000), vol,
-              o["GX"], o["GY"], z, z, 0.1, eps, c0, 0.0, 1000.0, drho, du, dv, np.ones(n), False, o["LAM"], o["A"])
+    fluid_rhs(n, nl.start, nl.end, nl.nbr, nl.gx, nl.gy, x, y, z, z, rho, c0**2 * (rho - 1000), vol, o["GX"], o["GY"],
+              z, z, 0.1, eps, c0, 0.0, 1000.0, drho, du, dv, np.ones(n), False, o["LAM"])
     scale = 0.1 * eps * c0 * np.hypot(3.0, 7.0) / eps
     assert np.abs(drho).max() < 1e-6 * scale
     # and it is not zero for a density bump: the term really diffuses
     bump = rho + 5.0 * np.exp(-((x - 0.12) ** 2 + (y - 0.12) ** 2) / 0.02**2)
-    grid, nl, o = neighbour_sums(x, y, bump, vol, eps)
-    fluid_rhs(n, *strips(grid), nl.start, nl.end, nl.nbr, nl.gx, nl.gy, x, y, z, z, bump, c0**2 * (bump - 1000),
-              vol, o["GX"], o["GY"], z, z, 0.1, eps, c0, 0.0, 1000.0, drho, du, dv, np.ones(n), False, o["LAM"],
-              o["A"])
+    nl, o = neighbour_sums(x, y, bump, vol, eps)
+    fluid_rhs(n, nl.start, nl.end, nl.nbr, nl.gx, nl.gy, x, y, z, z, bump, c0**2 * (bump - 1000), vol, o["GX"], o["GY"],
+              z, z, 0.1, eps, c0, 0.0, 1000.0, drho, du, dv, np.ones(n), False, o["LAM"])
     assert drho[np.argmax(bump)] < -1.0
 
 
@@ -115,9 +108,9 @@ def direct_sums(x, y, u, v, rho, p, vol, eps, delta, c0, alpha, rho0):
     return GX, GY, d_rho, du, dv
 
 
-def test_half_list_sums_match_the_direct_double_sum_of_eq_II_1():
-    """renormalize and fluid_rhs over the half list (each pair evaluated once for
-    both particles) against the dense double sum over all pairs, on a
+def test_pair_sums_match_the_direct_double_sum_of_eq_II_1():
+    """renormalize and fluid_rhs over the neighbour lists against the dense
+    double sum over all pairs, on a
     disordered block with random velocities and densities: within 1e-6 of
     each field's largest value (the lists' float32 gradients, 6e-8 relative a
     pair, over ~20 pairs; measured 3e-8). The pair forces cancel: total
@@ -128,14 +121,14 @@ def test_half_list_sums_match_the_direct_double_sum_of_eq_II_1():
     u, v = rng.normal(0.0, 0.1, n), rng.normal(0.0, 0.1, n)
     rho = rho + rng.normal(0.0, 1.0, n)
     p = c0**2 * (rho - 1000.0)
-    grid, nl, o = neighbour_sums(x, y, rho, vol, eps)
+    nl, o = neighbour_sums(x, y, rho, vol, eps)
     drho, du, dv, z = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
-    fluid_rhs(n, *strips(grid), nl.start, nl.end, nl.nbr, nl.gx, nl.gy, x, y, u, v, rho, p, vol, o["GX"], o["GY"],
-              z, z, 0.1, eps, c0, 0.05, 1000.0, drho, du, dv, np.ones(n), False, o["LAM"], o["A"])
+    fluid_rhs(n, nl.start, nl.end, nl.nbr, nl.gx, nl.gy, x, y, u, v, rho, p, vol, o["GX"], o["GY"],
+              z, z, 0.1, eps, c0, 0.05, 1000.0, drho, du, dv, np.ones(n), False, o["LAM"])
     want = direct_sums(x, y, u, v, rho, p, vol, eps, 0.1, c0, 0.05, 1000.0)
     got = (o["GX"], o["GY"], drho, du, dv)
     err = [np.abs(g - w_).max() / np.abs(w_).max() for g, w_ in zip(got, want)]
-    print("MEASURED half list against the direct sum (GX, GY, drho, du, dv):", err)
+    print("MEASURED lists against the direct sum (GX, GY, drho, du, dv):", err)
     assert max(err) < 1e-6
     m = rho * vol
     assert abs(np.sum(m * du)) < 1e-6 * np.sum(np.abs(m * du))
@@ -143,8 +136,9 @@ def test_half_list_sums_match_the_direct_double_sum_of_eq_II_1():
 
 
 def test_sums_do_not_depend_on_the_thread_count():
-    """The half list's strips of one parity never share a particle, so the
-    right-hand side is the same bit for bit on one thread and on all."""
+    """Each particle sums its own neighbours in a fixed order (no shared
+    accumulators), so the right-hand side is the same bit for bit on one
+    thread and on all: a sweep's numbers do not depend on its workers."""
     import numba
 
     cfg = SPHConfig(length=0.4, height=0.2, depth=0.05, breadth=0.1, resolution=8)
