@@ -135,14 +135,15 @@ class SweepInterrupted(Exception):
         self.done, self.total, self.out_dir = done, total, out_dir
 
 
-def compute_point(spec: PointSpec, previous=None, should_stop=None):
+def compute_point(spec: PointSpec, previous=None, should_stop=None, on_period=None):
     """Run one frequency; previous: (row, state) of the chain's previous point,
     or None to start from rest. Returns (row, final state or None if the run
     left its range fatally, so that the next point starts from rest). With
     spec.start = "modal" the state is the modal system's (modal_steady), the
     chain's continuation, and the SPH point starts under its wave.
     should_stop() is polled after every period: when true, the point is
-    abandoned (_Stopped)."""
+    abandoned (_Stopped). on_period(extremes) sees each period's (max, min) of
+    eta at the probes [m] (benchmarks follow a transient with it)."""
     scene = spec.scene
     omega = spec.ratio * (scene.omega_r if scene.ship is None else scene.ship.natural_frequency)
     x = [p * scene.tank.length for p in PROBES]
@@ -181,6 +182,8 @@ def compute_point(spec: PointSpec, previous=None, should_stop=None):
             break
         extremes.append(ext)
         history.append((ext[-1, 0], ext[-1, 1]))  # eta at x/L = 1, or the ship's roll
+        if on_period is not None:
+            on_period(ext)
         if code != 0:  # left the solver's range: the point ends there (valid = 0)
             break
         if steady(history, spec.window, spec.tol):

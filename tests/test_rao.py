@@ -57,10 +57,14 @@ def test_continuation_branches_differ_inside_the_band_and_agree_outside(serial):
 def test_steady_state_is_detected_or_reported():
     """A damped off-resonance point stops early (steady); the subharmonic
     beating of L&R configuration 2 at omega/omega_r = 0.99 never settles and
-    runs to the limit with steady = 0."""
+    runs to the limit with steady = 0. A benchmark's on_period callback sees
+    every period's extremes."""
     calm = chains(load_scene("lr1"), [0.8], "none", "modal", 200, 5, 5e-3)[0][0]
-    settled, _ = compute_point(calm)
+    seen = []
+    settled, _ = compute_point(calm, on_period=seen.append)
     assert settled["steady"] == 1 and settled["periods"] < 200
+    # on_period sees every period's extremes; the row's maximum is that of the last window
+    assert len(seen) == settled["periods"] and max(e[-1, 0] for e in seen[-5:]) == settled["eta_100_max"]
     beat = chains(load_scene("lr2"), [0.99], "none", "modal", 120, 5, 5e-3)[0][0]
     row, _ = compute_point(beat)
     print(f"MEASURED steady detection: lr1 0.8 steady after {settled['periods']} periods; "
