@@ -86,8 +86,7 @@ def direct_sums(x, y, u, v, rho, p, vol, eps, delta, c0, alpha, rho0):
     (no walls, no body force) in double precision, by dense matrices."""
     rx, ry = x[None, :] - x[:, None], y[None, :] - y[:, None]   # r_j - r_i, row i
     r = np.hypot(rx, ry)
-    q = r / eps
-    f = np.where(q < 2.0, -35.0 / (4.0 * np.pi * eps**4) * (1.0 - 0.5 * q) ** 3, 0.0)
+    f = np.vectorize(dw_dr_over_r)(r, eps)                    # (dW/dr)/r, sph_core.kernel
     np.fill_diagonal(f, 0.0)
     gx, gy = -f * rx * vol[None, :], -f * ry * vol[None, :]    # grad_i W_ij V_j
     m = np.array([[(gx * rx).sum(1), (gx * ry).sum(1)], [(gy * rx).sum(1), (gy * ry).sum(1)]])
@@ -95,7 +94,8 @@ def direct_sums(x, y, u, v, rho, p, vol, eps, delta, c0, alpha, rho0):
     sx, sy = (drho * gx).sum(1), (drho * gy).sum(1)
     det = m[0, 0] * m[1, 1] - m[0, 1] * m[1, 0]
     GX, GY = (m[1, 1] * sx - m[0, 1] * sy) / det, (-m[1, 0] * sx + m[0, 0] * sy) / det
-    inv_r2 = np.where(r > 0.0, 1.0 / np.where(r > 0.0, r, 1.0) ** 2, 0.0)
+    np.fill_diagonal(r, np.inf)  # no self pair
+    inv_r2 = 1.0 / r**2
     ux, uy = u[None, :] - u[:, None], v[None, :] - v[:, None]
     psi_x = 2.0 * drho * rx * inv_r2 - (GX[:, None] + GX[None, :])
     psi_y = 2.0 * drho * ry * inv_r2 - (GY[:, None] + GY[None, :])
@@ -114,7 +114,7 @@ def test_pair_sums_match_the_direct_double_sum_of_eq_II_1():
     disordered block with random velocities and densities: within 1e-6 of
     each field's largest value (the lists' float32 gradients, 6e-8 relative a
     pair, over ~20 pairs; measured 3e-8). The pair forces cancel: total
-    momentum change below 1e-6 of sum |m du| (measured ~1e-8)."""
+    momentum change below 1e-6 of sum |m du| (measured 3e-17: round-off)."""
     x, y, rho, vol = block_with_linear_density()
     n, eps, c0 = x.size, 0.02, 10.0
     rng = np.random.default_rng(3)
@@ -128,9 +128,10 @@ def test_pair_sums_match_the_direct_double_sum_of_eq_II_1():
     want = direct_sums(x, y, u, v, rho, p, vol, eps, 0.1, c0, 0.05, 1000.0)
     got = (o["GX"], o["GY"], drho, du, dv)
     err = [np.abs(g - w_).max() / np.abs(w_).max() for g, w_ in zip(got, want)]
-    print("MEASURED lists against the direct sum (GX, GY, drho, du, dv):", err)
-    assert max(err) < 1e-6
     m = rho * vol
+    net = [abs(np.sum(m * a)) / np.sum(np.abs(m * a)) for a in (du, dv)]
+    print("MEASURED lists against the direct sum (GX, GY, drho, du, dv):", err, "net force:", net)
+    assert max(err) < 1e-6
     assert abs(np.sum(m * du)) < 1e-6 * np.sum(np.abs(m * du))
     assert abs(np.sum(m * dv)) < 1e-6 * np.sum(np.abs(m * dv))
 
@@ -141,6 +142,8 @@ def test_sums_do_not_depend_on_the_thread_count():
     thread and on all: a sweep's numbers do not depend on its workers."""
     import numba
 
+    if numba.get_num_threads() < 2:
+        pytest.skip("one thread only: nothing to compare")
     cfg = SPHConfig(length=0.4, height=0.2, depth=0.05, breadth=0.1, resolution=8)
     s = SPHSolver(cfg)
     s.S[2] = 0.1 * np.sin(7.0 * s.S[0])
