@@ -5,7 +5,14 @@ pressure, its gradient and the velocity are interpolated from the fluid
 particles by first-order moving least squares (Shepard's zeroth order where
 the MLS matrix is ill-conditioned; zero pressure and velocity where the
 mirror point is dry, i.e. its fluid fraction, the Shepard sum over kappa (the
-kernel mass inside the tank there), is below 5%). Ghosts keep the lattice
+kernel mass inside the tank there), is below 5%). The fitted pressure and
+velocity are limited to the neighbours' range widened by its own width
+(OVERSHOOT): where the mirror point lies off a sheet one or two particles
+thick, the linear fit extrapolates across the sheet, and in the A/h = 3 case
+it had put ghost pressures at 10x the neighbours' largest, the source of the
+fast particles and the 20-60% density errors at the walls (docs/limitations.md).
+A smooth field's legitimate extrapolation past the cloud is a fraction of its
+range, so the limiter leaves still water and the standing wave as they were. Ghosts keep the lattice
 volume everywhere, so the wall is present above the free surface too (run-up
 sheets) in the continuity equation and the viscosity. In the pressure term a
 ghost's pair pressure is weighted by the wetness of its mirror point on the end walls and in the
@@ -29,11 +36,13 @@ Lobovsky dam break pushed a particle through the end wall at its impact.
     diffusion as the ghost's renormalized gradient, grad rho = grad p/c0^2)."""
 
 import numba as nb
+import numpy as np
 
 from sph_core.eos import density
 
 DRY = 0.05            # mirror points with a fluid fraction below 5% are dry
 WET_FROM, WET_FULL = 0.2, 0.5  # pressure weight of a ghost: 0 below, 1 above these fractions
+OVERSHOOT = 1.0       # MLS values stay within the neighbours' range widened by this fraction of it
 MLS_CONDITION = 1e-3  # det(A)/(A00 A11 A22) below this: fall back to Shepard
 
 
@@ -52,6 +61,13 @@ def _solve3(a00, a01, a02, a11, a12, a22, b0, b1, b2, det):
     return x0, x1, x2
 
 
+@nb.njit(cache=True, inline="always")
+def _limit(value, lo, hi):
+    """value clipped to [lo - OVERSHOOT (hi - lo), hi + OVERSHOOT (hi - lo)]."""
+    spread = OVERSHOOT * (hi - lo)
+    return min(max(value, lo - spread), hi + spread)
+
+
 @nb.njit(cache=True, parallel=True)
 def update_ghosts(nf, mx, my, flip_x, flip_y, kappa, start, end, nbr, wij, X, Y, U, V, R, P, VOL,
                   GX, GY, fxw, fyw, rho0, c0, PW):
@@ -63,8 +79,13 @@ def update_ghosts(nf, mx, my, flip_x, flip_y, kappa, start, end, nbr, wij, X, Y,
     for k in nb.prange(ng):
         a00 = a01 = a02 = a11 = a12 = a22 = 0.0
         bp0 = bp1 = bp2 = bu0 = bu1 = bu2 = bv0 = bv1 = bv2 = 0.0
+        p_lo = u_lo = v_lo = np.inf
+        p_hi = u_hi = v_hi = -np.inf
         for m in range(start[k], end[k]):
             j = nbr[m]
+            p_lo, p_hi = min(p_lo, P[j]), max(p_hi, P[j])
+            u_lo, u_hi = min(u_lo, U[j]), max(u_hi, U[j])
+            v_lo, v_hi = min(v_lo, V[j]), max(v_hi, V[j])
             wv = wij[m] * VOL[j]
             dx = X[j] - mx[k]
             dy = Y[j] - my[k]
@@ -99,6 +120,9 @@ def update_ghosts(nf, mx, my, flip_x, flip_y, kappa, start, end, nbr, wij, X, Y,
                 pm = bp0 / a00
                 um = bu0 / a00
                 vm = bv0 / a00
+            pm = _limit(pm, p_lo, p_hi)
+            um = _limit(um, u_lo, u_hi)
+            vm = _limit(vm, v_lo, v_hi)
         i = nf + k
         PW[i] = min(1.0, max(0.0, (fraction - WET_FROM) / (WET_FULL - WET_FROM))) if flip_x[k] else 1.0
         fx = fxw[k]

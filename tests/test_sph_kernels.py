@@ -271,3 +271,53 @@ def test_a_layer_laid_under_a_modal_wave_reads_back_its_surface():
     inner = ~s.free_surface() & (s.S[0] > 3 * cfg.eps) & (s.S[0] < L - 3 * cfg.eps) & (s.S[1] > 2 * cfg.eps)
     du_dx = k * abs(U[0]) + 2 * k * abs(U[1])
     assert np.median(np.abs(s.D[4][inner] / s.S[4][inner])) < 0.02 * du_dx
+
+
+def _ghost_values_and_their_neighbours(s):
+    """(mirror-point u, v of each fixed ghost, read back through its free-slip
+    flips, and the fluid indices that each mirror point's fit used)."""
+    s._prepare(s.S)
+    g = slice(s.nf, s.nf + s.ng)
+    um = np.where(s.flip_x, -s.U[g], s.U[g])
+    vm = np.where(s.flip_y, -s.V[g], s.V[g])
+    m = s.nl_mirror
+    return um, vm, [m.nbr[m.start[k]:m.end[k]] for k in range(s.ng)]
+
+
+def test_ghost_fit_is_exact_for_a_linear_field_and_bounded_in_a_thin_sheet():
+    """boundary.update_ghosts: the first-order MLS fit at the mirror points
+    reproduces a linear velocity field u = 0.3 + 2 x - y, v = -0.1 + x + 3 y
+    wherever the mirror point is wet (float32 kernel values: 1e-5 of the
+    field's range), so the limiter leaves it alone; in a sheet one particle
+    thick with random velocities, where the fit extrapolates, every ghost
+    value stays within its neighbours' range widened by OVERSHOOT times it
+    (the MLS of a sheet had put ghost pressures at 10x the neighbours' largest
+    in the A/h = 3 case, docs/limitations.md)."""
+    from sph_core.boundary import OVERSHOOT
+
+    cfg = SPHConfig(length=0.4, height=0.2, depth=0.05, breadth=0.1, resolution=8)
+    s = SPHSolver(cfg)
+    x, y = s.S[0], s.S[1]
+    s.S[2], s.S[3] = 0.3 + 2 * x - y, -0.1 + x + 3 * y
+    um, vm, nbrs = _ghost_values_and_their_neighbours(s)
+    full = s.my < cfg.depth - 2 * cfg.eps  # mirror points whose whole support lies below the surface
+    assert full.sum() > 20
+    span = np.ptp(s.S[2])
+    assert np.allclose(um[full], 0.3 + 2 * s.mx[full] - s.my[full], atol=1e-5 * span)
+    assert np.allclose(vm[full], -0.1 + s.mx[full] + 3 * s.my[full], atol=1e-5 * span)
+
+    rng = np.random.default_rng(3)
+    sheet = s.S[1] < s.lattice.dx_y          # keep the bottom row, lift the rest to the roof's
+    s.S[1, ~sheet] = cfg.height - 0.5 * s.lattice.dx_y - rng.uniform(0, 0.3, (~sheet).sum()) * s.lattice.dx_y
+    s.S[1, sheet] += rng.uniform(-0.2, 0.2, sheet.sum()) * s.lattice.dx_y
+    s.S[2:4] = rng.uniform(-1.0, 1.0, s.S[2:4].shape)
+    um, vm, nbrs = _ghost_values_and_their_neighbours(s)
+    checked = 0
+    for k, js in enumerate(nbrs):
+        if js.size == 0 or um[k] == 0.0 and vm[k] == 0.0:  # no neighbours, or a dry mirror point
+            continue
+        for value, field in ((um[k], s.U[js]), (vm[k], s.V[js])):
+            spread = OVERSHOOT * np.ptp(field)
+            assert field.min() - spread - 1e-12 <= value <= field.max() + spread + 1e-12
+        checked += 1
+    assert checked > 20
