@@ -16,3 +16,16 @@ def fmus(tmp_path_factory):
     from fmus.build import build_fmus
 
     return build_fmus(tmp_path_factory.mktemp("fmus"))
+
+
+@pytest.fixture(autouse=True)
+def _numba_threads_restored():
+    """Benchmark pieces set numba's thread count (1 or 2) for their timings;
+    without this, every later test in the session ran on what the last one
+    left (one thread: the SPH tests after tests/test_benchmarks.py ran on
+    one core of two)."""
+    import numba
+
+    n = numba.get_num_threads()
+    yield
+    numba.set_num_threads(n)

@@ -142,19 +142,22 @@ def test_sums_do_not_depend_on_the_thread_count():
     thread and on all: a sweep's numbers do not depend on its workers."""
     import numba
 
-    if numba.get_num_threads() < 2:
+    most = numba.config.NUMBA_NUM_THREADS  # what the process may use (an earlier test may have set fewer)
+    if most < 2:
         pytest.skip("one thread only: nothing to compare")
     cfg = SPHConfig(length=0.4, height=0.2, depth=0.05, breadth=0.1, resolution=8)
     s = SPHSolver(cfg)
     s.S[2] = 0.1 * np.sin(7.0 * s.S[0])
     s.S[4] += np.random.default_rng(5).normal(0.0, 0.5, s.nf)
-    threads = numba.get_num_threads()
+    before = numba.get_num_threads()
     d = []
-    for t in (1, threads):
-        numba.set_num_threads(t)
-        s.rhs(s.S, s.D)
-        d.append(s.D.copy())
-    numba.set_num_threads(threads)
+    try:
+        for t in (1, most):
+            numba.set_num_threads(t)
+            s.rhs(s.S, s.D)
+            d.append(s.D.copy())
+    finally:
+        numba.set_num_threads(before)
     assert np.array_equal(d[0], d[1])
 
 
