@@ -149,15 +149,11 @@ def test_sums_do_not_depend_on_the_thread_count():
     s = SPHSolver(cfg)
     s.S[2] = 0.1 * np.sin(7.0 * s.S[0])
     s.S[4] += np.random.default_rng(5).normal(0.0, 0.5, s.nf)
-    before = numba.get_num_threads()
     d = []
-    try:
-        for t in (1, most):
-            numba.set_num_threads(t)
-            s.rhs(s.S, s.D)
-            d.append(s.D.copy())
-    finally:
-        numba.set_num_threads(before)
+    for t in (1, most):  # the count is restored after the test (conftest._numba_threads_restored)
+        numba.set_num_threads(t)
+        s.rhs(s.S, s.D)
+        d.append(s.D.copy())
     assert np.array_equal(d[0], d[1])
 
 
