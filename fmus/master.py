@@ -60,11 +60,13 @@ import numpy as np
 from fmus.archive import flatten, pack, unpack, write_atomic
 from fmus.parameters import KINEMATICS, modal_values, motion_values, ship_values, sph_values
 from fmus.progress import Progress
+from fmus.ship_loop import sound_speed
 from fmus.slave import FmuStepRefused, open_slave
 
 # solver -> (FMU, parameter values from the scene and the snapshot folder)
 SOLVER_FMUS = {"modal": ("ModalSloshing", lambda scene, snapshot_dir: modal_values(scene)),
-               "sph": ("SPHSloshing", sph_values)}
+               "sph": ("SPHSloshing", lambda scene, snapshot_dir: sph_values(scene, snapshot_dir,
+                                                                             sound_speed(scene)[0]))}
 CHECKPOINT = "checkpoint.npz"
 ROLL = ("roll", "roll_rate", "roll_acc")
 SHIP_RECORDED = ROLL + ("tank_moment",)  # what signals.csv keeps of ShipRoll

@@ -50,7 +50,7 @@ SPH_PARAMETERS = TANK_PARAMETERS + (INPUT_PARAMETER,) + (
     ("sph_viscosity", "sph.viscosity", float, "m2/s", "SPH viscosity nu_sph"),
     ("eps_over_dx", "sph.eps_over_dx", float, "", "smoothing length / particle spacing"),
     ("cfl", "sph.cfl", float, "", "CFL number, dt = cfl eps/c0"),
-    ("sound_speed", "sph.sound_speed", float, "m/s", "c0; 0: 10 sqrt(gravity_bound h)"),
+    ("sound_speed", "sph.sound_speed", float, "m/s", "c0; 0: 10 sqrt(gravity_bound h) (the master passes the scene's rule)"),
     ("gravity_bound", "sph.gravity_bound", float, "m/s2", "largest effective gravity of the motion"),
     ("walls", "sph.walls", str, "", "wall treatment: ghosts (fixed ghosts) or mirror (mirror particles)"),
     ("shifting", "sph.shifting", int, "", "1: delta-plus-SPH particle shifting and tensile instability control"),
@@ -132,11 +132,15 @@ def modal_values(scene: Scene) -> dict:
             "modes": md.modes, "solver_step": md.dt, "steepness_limit": md.steepness_limit}
 
 
-def sph_values(scene: Scene, snapshot_dir="") -> dict:
+def sph_values(scene: Scene, snapshot_dir="", sound_speed=None) -> dict:
+    """SPHSloshing's parameter values; sound_speed [m/s]: the c0 the master
+    chose (fmus.ship_loop.sound_speed), else the scene's sph.sound_speed
+    (0: the FMU's own 10 sqrt(gravity_bound h))."""
     sp = scene.sph
+    c0 = sp.sound_speed if sound_speed is None else sound_speed
     return {**{k: v for k, v in modal_values(scene).items() if k in {n for n, *_ in TANK_PARAMETERS + (INPUT_PARAMETER,)}},
             "resolution": sp.resolution, "sph_viscosity": sp.viscosity, "eps_over_dx": sp.eps_over_dx,
-            "cfl": sp.cfl, "sound_speed": sp.sound_speed, "gravity_bound": scene.gravity_bound(),
+            "cfl": sp.cfl, "sound_speed": c0, "gravity_bound": scene.gravity_bound(),
             "walls": sp.walls, "shifting": int(sp.shifting),
             "with_roll": int(scene.rolls),
             "block_width": sp.block[0] if sp.block else 0.0, "block_height": sp.block[1] if sp.block else 0.0,

@@ -36,7 +36,7 @@ import numpy as np
 
 from fmus.archive import flatten, pack, unpack, write_atomic
 from fmus.progress import Progress
-from scene.solvers import modal_config, sph_config
+from scene.solvers import modal_config, modal_exit, sph_config
 
 COLUMNS = ("omega_ratio", "direction", "eta_095_max", "eta_099_max", "eta_100_max", "eta_100_min", "valid",
            "periods", "steady")
@@ -334,12 +334,18 @@ def ship_sweep_scene(scene, solver: str):
 
 
 def _sph_config(scene, ratios):
-    """SPH configuration at the highest frequency: its c0 bounds every point's gravity."""
+    """SPH configuration at the highest frequency (its c0 bounds every point's
+    gravity), with the violent sound speed if the modal system leaves its
+    range at any of the frequencies (scene.solvers.sph_sound_speed)."""
     if scene.ship is not None:
-        return None  # ShipPeriods builds it from the scene (its c0 from the ship's roll estimate)
-    fast = replace(scene, motion=replace(scene.motion, sway=replace(
-        scene.motion.sway, omega=float(max(ratios)) * scene.omega_r, omega_ratio=None)))
-    return sph_config(fast)
+        return None  # ShipPeriods builds it from the scene (its c0 from the coupled modal run)
+
+    def at(r):
+        return replace(scene, motion=replace(scene.motion, sway=replace(
+            scene.motion.sway, omega=float(r) * scene.omega_r, omega_ratio=None)))
+
+    exits = (modal_exit(at(r)) for r in ratios) if scene.sph.sound_speed == 0.0 else ()
+    return sph_config(at(max(ratios)), next((e for e in exits if e is not None), None))
 
 
 def start_of(solver: str, direction: str, start=None, ship=False) -> str:

@@ -10,13 +10,14 @@ communication steps of T/n per period, from rest (with the scene's ramp) or
 from the state of the previous frequency (no ramp)."""
 
 from dataclasses import replace
+from functools import lru_cache
 
 import numpy as np
 
 from fmus.adapter import step_inputs
 from motion.ship_roll import RollShip, RollState
 from motion.still_liquid import liquid_roll_inertia
-from scene.solvers import modal_config, sph_config
+from scene.solvers import modal_config, modal_only, sph_config, sph_sound_speed
 
 
 def roll_ship(scene, omega=None, warm=False) -> RollShip:
@@ -41,8 +42,31 @@ def tank_solver(scene, probes_x):
         return s, lambda: s.elevation(probes_x)
     from sph_core.solver import SPHSolver
 
-    s = SPHSolver(sph_config(scene), list(probes_x))
+    s = SPHSolver(sph_config(scene, modal_exit(scene)), list(probes_x))
     return s, s.elevations
+
+
+def modal_exit(scene):
+    """(t [s], reason) where the modal tank on the scene's ship (ShipLoop,
+    the ship's own wave frequency) first leaves its range, or None: the test
+    of the SPH sound speed for a scene with [ship] (scene.solvers.sph_sound_speed)."""
+    return _modal_exit(modal_only(scene))
+
+
+def sound_speed(scene):
+    """(c0 [m/s], why) of the scene's SPH tank (scene.solvers.sph_sound_speed;
+    for a scene with [ship] its coupled modal run decides, modal_exit)."""
+    return sph_sound_speed(scene) if scene.ship is None else sph_sound_speed(scene, modal_exit(scene))
+
+
+@lru_cache(maxsize=16)
+def _modal_exit(modal):
+    loop, h = ShipLoop(modal, roll_ship(modal)), modal.run.comm_step
+    for k in range(int(np.ceil(modal.run.t_end / h - 1e-9))):
+        loop.step(k * h, h)
+        if not (v := loop.solver.validity()).ok:  # read at every communication point, as the master
+            return float((k + 1) * h), v.reason
+    return None
 
 
 class ShipLoop:

@@ -100,7 +100,7 @@ class SphSpec:
     viscosity: float = 2.4e-4  # nu_sph [m^2/s]
     eps_over_dx: float = 2.0   # smoothing length / particle spacing
     cfl: float = 1.5           # dt = cfl eps/c0
-    sound_speed: float = 0.0   # c0 [m/s]; 0: 10 sqrt(g_max h)
+    sound_speed: float = 0.0   # c0 [m/s]; 0: 10 or 25 sqrt(g_max h) by the scene (scene.solvers.sph_sound_speed)
     block: tuple = ()          # (width, height) [m] of a dam-break block at the left wall; empty: a layer
     snapshot_interval: float = 0.0  # [s] between VTK particle snapshots; 0: none
     settle: float = 0.5        # [s] of damped settling of a layer before t = 0 (0 for a block)

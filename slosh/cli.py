@@ -35,7 +35,8 @@ def note(line: str) -> None:
 def _scene(args):
     """The scene of the command line (name or file, --set and option overrides);
     each option is checked under its own name; prints the modal system's
-    range warnings when the scene uses it."""
+    range warnings when the scene uses it, and the SPH sound speed and its
+    reason when it runs the SPH tank."""
     from scene import SOLVERS, load_scene
     from scene.solvers import modal_warnings
 
@@ -61,6 +62,10 @@ def _scene(args):
     if "modal" in scene.run.solvers or getattr(args, "solver", None) == "modal":
         for w in modal_warnings(scene):
             print(f"slosh: warning: {w}", file=sys.stderr)
+    if "sph" in scene.run.solvers and getattr(args, "solver", None) is None:
+        from fmus.ship_loop import sound_speed
+
+        note("SPH sound speed c0 = %.4g m/s, %s" % sound_speed(scene))
     return scene
 
 

@@ -106,3 +106,32 @@ def test_motion_table_scene(tmp_path):
     raw["run"]["t_end"] = 11.0
     with pytest.raises(SceneError, match="beyond the end of the motion table"):
         scene_from_dict(raw, tmp_path)
+
+
+def test_sph_sound_speed_is_raised_where_the_scene_has_bores_or_a_block():
+    """scene.solvers.sph_sound_speed (issue 15): the paper's 10 sqrt(g_max h)
+    where the modal system of the scene stays in its range (lr1 at 0.8), 25
+    sqrt(g_max h) where it leaves it (A/h = 3 at resonance: breaking) or
+    the liquid starts as a block (h: its height), the scene's own value if
+    set; the SPH FMU is given what the rule chose, and a ship's coupled modal
+    run decides for its tank (antiroll at 1 N m stays in range, 4 N m breaks)."""
+    from fmus.master import instances
+    from fmus.ship_loop import sound_speed
+    from scene.solvers import sph_sound_speed
+
+    def paper(s, h):
+        return 10.0 * math.sqrt(s.gravity_bound() * h)
+
+    gentle = load_scene("lr1", ["motion.sway.omega_ratio=0.8"])
+    c0, why = sph_sound_speed(gentle)
+    assert c0 == pytest.approx(paper(gentle, 0.06), rel=1e-15) and "stays in its range" in why
+    huge = load_scene("lr1", ["motion.sway.amplitude=0.18", "motion.sway.omega_ratio=1.0", "run.solvers=['sph']"])
+    c0, why = sph_sound_speed(huge)
+    assert c0 == pytest.approx(2.5 * paper(huge, 0.06), rel=1e-15) and "breaking" in why
+    assert {name: values for name, _, values in instances(huge)}["sph"]["sound_speed"] == c0
+    block = load_scene("still", ["sph.block=[0.1, 0.2]", "tank.height=0.4", "fluid.depth=0.2"])
+    assert sph_sound_speed(block)[0] == pytest.approx(2.5 * paper(block, 0.2), rel=1e-15)
+    assert sph_sound_speed(load_scene("lr1", ["sph.sound_speed=12.5"])) == (12.5, "sph.sound_speed")
+    for amplitude, factor in ((1.0, 1), (4.0, 2.5)):
+        ship = load_scene("antiroll", [f"ship.wave_moment.amplitude={amplitude}", "run.t_end=60.0"])
+        assert sound_speed(ship)[0] == pytest.approx(factor * paper(ship, 0.06), rel=1e-15)

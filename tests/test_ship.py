@@ -253,7 +253,7 @@ def test_the_sph_tank_damps_the_roll_where_the_modal_tank_breaks(fmus):
     """antiroll at sqrt(c/I) with a wave moment of 4 N m: the liquid breaks
     against the wall, so the modal tank flags it (steepness, at 55 s) and
     stops, and the SPH tank (h/dx = 4, 45 s) takes at least 50% off the roll of the ship
-    alone (issue 12; measured at h/dx = 5 over 120 s: 94.5%,
+    alone (issue 12; measured at h/dx = 5 over 120 s: 93.9% at the rule's c0 = 25 sqrt(g_max h),
     benchmarks/antiroll_sph.py). The last 5 periods of the run are compared
     with A / (b omega), the ship alone's steady roll at resonance."""
     from fmus.master import cosimulate

@@ -68,9 +68,14 @@ def test_violent_set_stays_in_the_tank_with_exact_mass_and_no_energy_made(violen
     the viscosity and the walls may only take energy; the 5% covers the
     slow rise of the SPH surface at the fixed ghosts (README, Known
     limitations: 0.05% of h per second at rest, faster under heave), which
-    lifts the liquid with no work done on it. The Mach number is reported,
-    not judged here (README, Known limitations)."""
+    lifts the liquid with no work done on it. The largest particle Mach
+    number stays below MACH_MAX = 0.2 (density errors ~ Mach^2 = 4%) at the
+    sound speed the scene's rule chose (scene.solvers.sph_sound_speed:
+    every case here but the heave is run at 25 sqrt(g_max h))."""
+    from sph_core.config import MACH_MAX
+
     for o in violent_outcomes:
         assert o.completed and o.finite and o.outside == 0 and o.mass_exact, markdown([o])
         assert o.periods >= 0.999 * o.case.periods, markdown([o])
         assert o.energy_excess < EXCESS_LIMIT, markdown([o])
+        assert o.mach < MACH_MAX, markdown([o])

@@ -133,7 +133,7 @@
           <Real value="1.5"/>
         </InitialValue>
         <InitialValue variable="sound_speed">
-          <Real value="0.0"/>
+          <Real value="7.67864363384965"/>
         </InitialValue>
         <InitialValue variable="gravity_bound">
           <Real value="9.826928009276626"/>
