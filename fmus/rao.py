@@ -368,6 +368,15 @@ def start_of(solver: str, direction: str, start=None, ship=False) -> str:
     return start
 
 
+def worker_threads(cores: int, n_workers: int) -> int:
+    """numba threads per worker: the cores shared among the workers, at most
+    the threads numba may use in this process (NUMBA_NUM_THREADS, which a
+    user may have set below the core count; numba refuses more)."""
+    from numba import config
+
+    return max(1, min(cores // n_workers, config.NUMBA_NUM_THREADS))
+
+
 def chains(scene, ratios, direction, solver, max_periods, window, tol, threads=0, start=None):
     """The sweep as chains of PointSpecs: each chain runs in order."""
     sph_cfg = _sph_config(scene, ratios) if solver == "sph" else None
@@ -411,7 +420,7 @@ def sweep(scene, ratios, direction="up", out_dir=".", n_periods=300, window=5, s
     independent = direction == "none" or start == "modal"  # points that need no other point's SPH state
     n_chains = len(ratios) * (2 if direction == "both" else 1) if independent else 2 if direction == "both" else 1
     n_workers = max(1, min(workers or cores, n_chains, cores))
-    threads = 0 if scheduler == "serial" else max(1, cores // n_workers)  # numba threads per worker
+    threads = 0 if scheduler == "serial" else worker_threads(cores, n_workers)
     plan = chains(scene, ratios, direction, solver, n_periods, window, tol, threads, start)
     total = sum(len(c) for c in plan)
     progress = Progress(total, label="points", unit="")

@@ -161,3 +161,19 @@ def test_sph_point_started_under_the_modal_wave_is_near_its_steady_state_at_once
     assert warm["eta_100_max"] >= 0.5 * modal["eta_100_max"]
     assert cold["eta_100_max"] <= 0.3 * modal["eta_100_max"]
     assert "y" in unpack((tmp_path / "w" / "states" / "up_1.02.npz").read_bytes())  # the chain's modal state
+
+
+@pytest.mark.integration
+def test_sweep_runs_where_numba_may_use_fewer_threads_than_there_are_cores(tmp_path):
+    """A sweep in a shell with NUMBA_NUM_THREADS=1 (fewer than the cores):
+    each worker asks numba for at most the threads it may use
+    (fmus.rao.worker_threads); asking for cores // workers made every point
+    fail with numba's "The number of threads must be between 1 and 1"."""
+    out = tmp_path / "sweep"
+    args = [sys.executable, "-m", "slosh.cli", "rao", "lr1", "--omega-ratio", "0.9:0.92:0.02", "--direction", "up",
+            "--periods", "6", "--window", "2", "--set", "output.plots=false", "--out", str(out)]
+    run = subprocess.run(args, env={**os.environ, "NUMBA_NUM_THREADS": "1"}, capture_output=True, text=True,
+                         timeout=300)
+    assert run.returncode == 0, run.stderr[-2000:]
+    with open(out / "rao.csv") as f:
+        assert sorted(round(float(r["omega_ratio"]), 6) for r in csv.DictReader(f)) == [0.9, 0.92]
