@@ -344,8 +344,7 @@ def _sph_config(scene, ratios):
         return replace(scene, motion=replace(scene.motion, sway=replace(
             scene.motion.sway, omega=float(r) * scene.omega_r, omega_ratio=None)))
 
-    exits = (modal_exit(at(r)) for r in ratios) if scene.sph.sound_speed == 0.0 else ()
-    return sph_config(at(max(ratios)), next((e for e in exits if e is not None), None))
+    return sph_config(at(max(ratios)), lambda: next(filter(None, (modal_exit(at(r)) for r in ratios)), None))
 
 
 def start_of(solver: str, direction: str, start=None, ship=False) -> str:

@@ -42,7 +42,7 @@ def tank_solver(scene, probes_x):
         return s, lambda: s.elevation(probes_x)
     from sph_core.solver import SPHSolver
 
-    s = SPHSolver(sph_config(scene, modal_exit(scene)), list(probes_x))
+    s = SPHSolver(sph_config(scene, lambda: modal_exit(scene)), list(probes_x))
     return s, s.elevations
 
 
@@ -56,7 +56,7 @@ def modal_exit(scene):
 def sound_speed(scene):
     """(c0 [m/s], why) of the scene's SPH tank (scene.solvers.sph_sound_speed;
     for a scene with [ship] its coupled modal run decides, modal_exit)."""
-    return sph_sound_speed(scene) if scene.ship is None else sph_sound_speed(scene, modal_exit(scene))
+    return sph_sound_speed(scene, None if scene.ship is None else lambda: modal_exit(scene))
 
 
 @lru_cache(maxsize=16)

@@ -50,13 +50,14 @@ def _modal_exit(scene: Scene):
     return None
 
 
-def sph_sound_speed(scene: Scene, exit_="run"):
+def sph_sound_speed(scene: Scene, find_exit=None):
     """(c0 [m/s], why) of the scene: sph.sound_speed if set, else the
     paper's c0 = 10 sqrt(g_max h) (section II: Mach 0.2 at the speed
     2 sqrt(g h) of a bore or dam-break front), raised to 25 sqrt(g_max h)
     where the flow throws run-up jets and splash faster than that against
     the walls: the modal system of the scene leaves its range (breaking or
-    a dry bed; exit_: modal_exit's answer, "run" to run it), or the liquid
+    a dry bed; find_exit() gives modal_exit's answer, called only where the
+    rule needs it; default: modal_exit of the scene), or the liquid
     starts as a block (a dam break). In the violent set (docs/limitations.md)
     the largest particle speed reached 1.3-2.1 times 2 sqrt(g_max h), so
     25 sqrt(g_max h) = 5 x 2.5 x 2 sqrt(g_max h) keeps Mach below 0.2 with
@@ -69,22 +70,22 @@ def sph_sound_speed(scene: Scene, exit_="run"):
     c0 = 10.0 * math.sqrt(scene.gravity_bound() * h)
     if sp.block:
         return VIOLENT_C0_FACTOR * c0, "25 sqrt(g_max h): the liquid starts as a block (a dam break)"
-    exit_ = modal_exit(scene) if exit_ == "run" else exit_
+    exit_ = find_exit() if find_exit is not None else modal_exit(scene)
     if exit_ is not None:
         return VIOLENT_C0_FACTOR * c0, (f"25 sqrt(g_max h): the modal system of the scene leaves its range "
                                         f"at t = {exit_[0]:.4g} s ({exit_[1]})")
     return c0, "10 sqrt(g_max h): the modal system of the scene stays in its range"
 
 
-def sph_config(scene: Scene, exit_="run"):
-    """sph_core.SPHConfig of the scene, c0 from sph_sound_speed(scene, exit_)."""
+def sph_config(scene: Scene, find_exit=None):
+    """sph_core.SPHConfig of the scene, c0 from sph_sound_speed(scene, find_exit)."""
     from sph_core import SPHConfig
 
     sp, blk = scene.sph, scene.sph.block
     return SPHConfig(length=scene.tank.length, height=scene.tank.height, depth=scene.fluid.depth,
                      breadth=scene.tank.breadth, density=scene.fluid.density, nu_sph=sp.viscosity,
                      resolution=sp.resolution, eps_over_dx=sp.eps_over_dx, cfl=sp.cfl,
-                     c0=sph_sound_speed(scene, exit_)[0], g_max=scene.gravity_bound(), axis=scene.motion.axis,
+                     c0=sph_sound_speed(scene, find_exit)[0], g_max=scene.gravity_bound(), axis=scene.motion.axis,
                      with_roll=scene.rolls,
                      block_width=blk[0] if blk else 0.0, block_height=blk[1] if blk else 0.0,
                      settle=sp.settle, walls=sp.walls, shifting=sp.shifting)
