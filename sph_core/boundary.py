@@ -14,9 +14,10 @@ fast particles and the 20-60% density errors at the walls (docs/limitations.md).
 A smooth field's legitimate extrapolation past the cloud is a fraction of its
 range, so the limiter leaves still water and the standing wave as they were.
 Ghosts keep the lattice volume everywhere, so the wall is present above the
-free surface too (run-up sheets) in the continuity equation and the viscosity. In the pressure term a
-ghost's pair pressure is weighted by the wetness of its mirror point on the end walls and in the
-corners, PW = clip((fraction - 0.2)/0.3, 0, 1) (bottom and roof ghosts keep full
+free surface too (run-up sheets) in the continuity equation and the
+viscosity. In the pressure term a ghost's pair pressure is weighted by the
+wetness of its mirror point on the end walls and in the corners,
+PW = clip((fraction - 0.2)/0.3, 0, 1) (bottom and roof ghosts keep full
 weight: a thin sheet running over the bottom is carried by it; with the weight
 there, the Martin & Moyce front ran 18% ahead instead of 11%). With full
 weight on the end walls, the dry ghosts above
