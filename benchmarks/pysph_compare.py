@@ -47,6 +47,7 @@ def pysph_python(venv: Path) -> Path:
 def run_pysph(py: Path, resolution: int, alpha: float, threads: int, out: Path, cfls=PYSPH_CFLS) -> dict:
     """PySPH at the largest time step of cfls that runs through (a blown-up
     run ends in PySPH's error on too many cells); {"failed": [...]} if none does."""
+    out = Path(out).resolve()  # the case runs in out's folder: a relative path would not be found there
     env = dict(os.environ, OMP_NUM_THREADS=str(threads))
     t_end = MM_T_END / mm_scale()
     failed = []

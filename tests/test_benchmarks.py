@@ -42,9 +42,12 @@ def test_sph_core_profile_accounts_for_the_step(bench):
 
 @pytest.mark.skipif(not (BENCH / ".venv-pysph" / "bin" / "python").exists(),
                     reason="PySPH's virtual environment is made by benchmarks/pysph_compare.py on first use")
-def test_pysph_case_runs(bench, tmp_path):
+def test_pysph_case_runs(bench, tmp_path, monkeypatch):
+    """Given a relative output path, as `--out results/x.json` is (the case runs in that path's folder)."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "out").mkdir()
     r = bench("pysph_compare").run_pysph(BENCH / ".venv-pysph" / "bin" / "python", 10, 0.01, 1,
-                                         tmp_path / "case.json")
+                                         Path("out") / "case.json")
     assert r["particles"] == 50 and r["front_error"] < 0.5
 
 
