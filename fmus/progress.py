@@ -1,38 +1,51 @@
-"""Progress line for long runs: simulated time, wall time, estimated remaining."""
+"""Progress of long runs: done/total, wall time, estimated remaining.
+
+On a terminal, one line rewritten in place every `every` seconds; on any
+other stream (a log file of a run under nohup or a batch queue), a plain
+line every `log_every` seconds, so that a log shows a run is alive without
+filling up. The estimate counts only the work done since the first update:
+a resumed sweep's earlier points do not make it optimistic."""
 
 import sys
 import time
 
+LOG_EVERY = 60.0  # [s] between the plain lines on a stream that is not a terminal
+
 
 class Progress:
-    def __init__(self, total: float, label: str = "t", unit: str = "s", stream=None, every=0.5):
+    def __init__(self, total: float, label: str = "t", unit: str = "s", stream=None, every=0.5,
+                 log_every=LOG_EVERY):
         self.total, self.label, self.unit = total, label, unit
         self.stream = sys.stderr if stream is None else stream
-        self.enabled = hasattr(self.stream, "isatty") and self.stream.isatty()
+        self.tty = hasattr(self.stream, "isatty") and self.stream.isatty()
         self.start = time.perf_counter()
-        self.every, self._last = every, 0.0
+        self.every = every if self.tty else log_every
+        self._last = 0.0 if self.tty else self.start  # a log's first line comes after log_every
+        self._first = None  # done at the first update
 
     def update(self, done: float, force=False) -> None:
-        if not self.enabled:
-            return
         now = time.perf_counter()
+        if self._first is None:
+            self._first = done
         if not force and now - self._last < self.every:
             return
         self._last = now
         wall = now - self.start
-        eta = wall * (self.total - done) / done if done > 0 else float("nan")
-        self.stream.write(f"\r{self.label} = {done:.4g}/{self.total:.4g} {self.unit}  "
-                          f"wall {wall:.1f} s  remaining ~{eta:.1f} s   ")
+        rate = (done - self._first) / wall if wall > 0.0 else 0.0
+        eta = (self.total - done) / rate if rate > 0.0 else float("nan")
+        line = (f"{self.label} = {done:.4g}/{self.total:.4g} {self.unit}  wall {wall:.1f} s  "
+                f"remaining ~{eta:.1f} s")
+        self.stream.write(f"\r{line}   " if self.tty else f"slosh: {line}\n")
         self.stream.flush()
 
     def note(self, line: str) -> None:
         """One line on the stream now, whether or not it is a terminal (clears the progress line first)."""
-        if self.enabled:
+        if self.tty:
             self.stream.write("\r\033[K")
         self.stream.write(f"slosh: {line}\n")
         self.stream.flush()
 
     def close(self) -> None:
-        if self.enabled:
+        if self.tty:
             self.update(self.total, force=True)
             self.stream.write("\n")

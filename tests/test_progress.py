@@ -1,0 +1,42 @@
+"""The progress line of long runs (fmus.progress): a log file gets plain lines,
+a terminal one line rewritten in place; the estimate counts only this run's work."""
+
+import io
+
+from fmus.progress import Progress
+
+
+class Terminal(io.StringIO):
+    def isatty(self):
+        return True
+
+
+def test_a_log_gets_plain_lines_and_a_resumed_run_is_estimated_from_its_own_work():
+    log = io.StringIO()
+    p = Progress(10, label="points", unit="", stream=log, log_every=0.0)
+    p.update(4)   # a resumed sweep: 4 points were done before this run
+    p.start -= 100.0  # 100 s of this run later, 1 point more
+    p.update(5)
+    lines = log.getvalue().splitlines()
+    assert all(line.startswith("slosh: points = ") for line in lines) and "\r" not in log.getvalue()
+    assert lines[-1].startswith("slosh: points = 5/10") and "remaining ~500" in lines[-1]  # 100 s a point, 5 left
+    p.close()
+    assert log.getvalue().splitlines() == lines  # nothing more at the end of a log
+
+
+def test_a_log_is_not_flooded():
+    log = io.StringIO()
+    p = Progress(1000.0, stream=log)  # LOG_EVERY: the first line after a minute
+    for t in range(1000):
+        p.update(float(t))
+    assert log.getvalue() == ""
+
+
+def test_a_terminal_gets_one_line_rewritten():
+    tty = Terminal()
+    p = Progress(2.0, stream=tty, every=0.0)
+    p.update(1.0)
+    p.update(2.0)
+    p.close()
+    assert tty.getvalue().count("\r") == 3 and tty.getvalue().endswith("\n")
+    assert tty.getvalue().count("\n") == 1
