@@ -42,7 +42,7 @@ def tank_solver(scene, probes_x):
         return s, lambda: s.elevation(probes_x)
     from sph_core.solver import SPHSolver
 
-    s = SPHSolver(sph_config(scene, lambda: modal_exit(scene)), list(probes_x))
+    s = SPHSolver(sph_config(scene, _exit_test(scene)), list(probes_x))
     return s, s.elevations
 
 
@@ -53,10 +53,16 @@ def modal_exit(scene):
     return _modal_exit(modal_only(scene))
 
 
+def _exit_test(scene):
+    """The modal-exit test of the scene's SPH sound speed: for a scene with
+    [ship] its coupled modal run (modal_exit); None: the scene's own
+    (scene.solvers.sph_sound_speed's default)."""
+    return None if scene.ship is None else lambda: modal_exit(scene)
+
+
 def sound_speed(scene):
-    """(c0 [m/s], why) of the scene's SPH tank (scene.solvers.sph_sound_speed;
-    for a scene with [ship] its coupled modal run decides, modal_exit)."""
-    return sph_sound_speed(scene, None if scene.ship is None else lambda: modal_exit(scene))
+    """(c0 [m/s], why) of the scene's SPH tank (scene.solvers.sph_sound_speed with _exit_test)."""
+    return sph_sound_speed(scene, _exit_test(scene))
 
 
 @lru_cache(maxsize=16)
