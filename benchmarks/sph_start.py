@@ -1,6 +1,6 @@
 """Periods to a steady state of one SPH sweep point, by where it starts (issue
 13, item 3): lr1 at omega/omega_r = 0.9, 1.02 and 1.1, with the sweep's own
-steady criterion (fmus.rao.steady: window 5, tol 5e-3, at most 300 periods),
+steady test (fmus.steady, the SPH's fitted limit; window 5, tol 5e-3, at most 300 periods),
 from each start `slosh rao --solver sph --start` offers:
 
 - rest: the settled layer and the scene's ramp (--direction none);

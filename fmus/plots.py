@@ -65,9 +65,11 @@ def plot_run(scene, result, out_dir) -> list:
 def draw_rao(ax, rows, column, depth, label, marker="o", ls="-"):
     """One sweep on ax, each branch in its sweep order: a line through every
     point; a filled marker where the point reached its steady state, a
-    hollow one where it ran to --periods without (the extremes of its last
-    window), a cross where it left the solver's range. Returns the kinds of
-    point drawn ({"steady", "unsteady", "invalid"}), for legend_rao."""
+    hollow one where it ran to --periods without, a cross where it left the
+    solver's range; a bar over each point's bounds (column_lo, column_hi:
+    the SPH's 95% interval, the modal distance bound) where rows have them.
+    Returns the kinds of point drawn ({"steady", "unsteady", "invalid"}),
+    for legend_rao."""
     kinds = set()
     for direction in ("up", "down", "none"):
         pts = sorted((r for r in rows if r["direction"] == direction), key=lambda r: r["omega_ratio"])
@@ -79,6 +81,12 @@ def draw_rao(ax, rows, column, depth, label, marker="o", ls="-"):
         invalid = np.array([not r["valid"] for r in pts])
         line, = ax.plot(x, y, ls=ls, lw=0.9, label=f"{label}, {direction}")
         c = line.get_color()
+        if column + "_lo" in pts[0]:
+            lo = np.array([r[column + "_lo"] / depth for r in pts])
+            hi = np.array([r[column + "_hi"] / depth for r in pts])
+            bar = np.isfinite(lo) & np.isfinite(hi)
+            ax.errorbar(x[bar], y[bar], yerr=[y[bar] - lo[bar], hi[bar] - y[bar]], fmt="none", ecolor=c,
+                        elinewidth=0.8, capsize=2)
         ax.plot(x[steady], y[steady], marker, ms=4, color=c, ls="none")
         ax.plot(x[~steady & ~invalid], y[~steady & ~invalid], marker, ms=4, color=c, mfc="none", ls="none")
         ax.plot(x[invalid], y[invalid], "x", ms=6, color=c, ls="none")
@@ -93,7 +101,7 @@ def legend_rao(ax, kinds) -> None:
     from matplotlib.lines import Line2D
 
     meaning = {"steady": ("o", "k", "steady state reached"),
-               "unsteady": ("o", "none", "not steady within --periods (last window)"),
+               "unsteady": ("o", "none", "not steady within --periods"),
                "invalid": ("x", "k", "left the solver's range (valid = 0)")}
     handles, labels = ax.get_legend_handles_labels()
     for k in ("steady", "unsteady", "invalid"):
@@ -112,14 +120,14 @@ def plot_rao(scene, rows, out_path, solver="modal", alone=None) -> Path:
     if scene.ship is None:
         kinds = draw_rao(ax, rows, "eta_100_max", scene.fluid.depth, solver)
         ax.set_xlabel("omega/omega_r [-]")
-        ax.set_ylabel("max eta/h [-] at x/L = 1 (last window)")
+        ax.set_ylabel("steady crest eta/h [-] at x/L = 1")
         ax.set_title(f"{scene.name}: response amplitude operator ({solver})")
     else:
         kinds = draw_rao(ax, rows, "roll_max", 1.0, "ship alone" if solver == "none" else f"ship + {solver} tank")
         if alone:
             kinds |= draw_rao(ax, alone, "roll_max", 1.0, "ship alone", marker="s", ls="--")
         ax.set_xlabel("omega/sqrt(c/I) [-] (wave moment)")
-        ax.set_ylabel("roll amplitude [rad] (last window)")
+        ax.set_ylabel("steady roll amplitude [rad]")
         tank = "" if solver == "none" else f" with the {solver} tank" + (" and alone" if alone else "")
         ax.set_title(f"{scene.name}: roll response amplitude operator of the ship{tank}")
     ax.grid(alpha=0.3)

@@ -9,13 +9,17 @@ every point from rest, all points in parallel. The SPH's default start,
 second a point, in this process) and lays each SPH point under the modal
 steady wave of its branch: the SPH points then all run in parallel.
 
-Steady state: a point runs whole forcing periods until, over `window`
-consecutive periods, the maximum and the minimum of eta at x/L = 1 change
-from one period to the next by less than `tol` times that period's wave
-height and the drift still to come, extrapolated from how fast the changes
-shrink, is below that too (`steady`), or until `max_periods`; `steady` in
-rao.csv says which. Extremes are
-taken over the last `window` periods. A point whose state leaves the
+Steady state (fmus/steady.py, docs/steady.md): a point runs whole forcing
+periods until its test ends it, or until `max_periods` (steady = 0 in
+rao.csv). A deterministic point (modal system, ship) ends when the distance
+of its last period to the periodic state is bounded below `tol` of each
+signal's amplitude; its values are the last period's, their bounds that
+distance. An SPH point ends when the 95% interval of each crest's fitted
+limit (a constant plus a decaying transient, AR(1) noise) is narrower than
++- `tol` of the crest (the trough's than `tol` of the wave height) and no
+drift is left; its values are those limits and intervals. Crests and
+troughs are measured from the period's mean level at their probe; the mean
+levels are columns of their own. A point whose state leaves the
 solver's range (modal validity flag, SPH failure) ends at that period with
 valid = 0; the chain goes on from that state unless it is not finite.
 
@@ -35,16 +39,29 @@ from pathlib import Path
 import numpy as np
 
 from fmus.archive import flatten, pack, unpack, write_atomic
+from fmus import steady as steady_test
 from fmus.progress import Progress
 from scene.solvers import modal_config, modal_exit, sph_config
 
-COLUMNS = ("omega_ratio", "direction", "eta_095_max", "eta_099_max", "eta_100_max", "eta_100_min", "valid",
-           "periods", "steady")
-SHIP_COLUMNS = COLUMNS + ("roll_max",)  # a scene with [ship]: steady roll amplitude [rad], (max - min)/2
+VALUES = ("eta_095_max", "eta_099_max", "eta_100_max", "eta_100_min",  # [m] crests at the probes and the trough
+          "eta_095_mean", "eta_099_mean", "eta_100_mean")            # at x/L = 1 from the period's mean level there,
+# and that mean level above the still level (docs/steady.md: the SPH's mean level drifts); each with _lo and _hi
+SHIP_VALUES = ("roll_max",)  # a scene with [ship]: steady roll amplitude [rad], (max - min)/2
+
+
+def _bounded(names) -> tuple:
+    return tuple(c for n in names for c in (n, n + "_lo", n + "_hi"))
+
+
+COLUMNS = ("omega_ratio", "direction") + _bounded(VALUES) + ("valid", "periods", "periods_used", "steady")
+SHIP_COLUMNS = COLUMNS + _bounded(SHIP_VALUES)
 PROBES = (0.95, 0.99, 1.0)
 SOLVERS = ("modal", "sph")
 STARTS = ("previous", "rest", "modal")  # where a point starts: see start_of
 MODAL_START_PERIODS = 1000  # most periods of a modal start's own run to steady, whatever --periods (seconds)
+PERIODIC_TOL = 5e-3  # default --tol of the modal and ship sweeps: 0.5% of the amplitude from the periodic state
+SPH_TOL = 0.02       # default --tol of an SPH sweep: the 95% half-width, 2% of the crest (docs/steady.md)
+MODAL_START_TOL = PERIODIC_TOL  # a modal start's own test, whatever the SPH's --tol
 
 
 def parse_range(text: str):
@@ -60,6 +77,12 @@ def parse_range(text: str):
     if n > 10000:
         raise ValueError(f"--omega-ratio: = {text!r} gives {n} frequencies: allowed at most 10000")
     return start + step * np.arange(n)
+
+
+def default_tol(solver: str) -> float:
+    """--tol where it is not given: PERIODIC_TOL for the deterministic
+    solvers, SPH_TOL for the SPH (docs/steady.md measures both)."""
+    return SPH_TOL if solver == "sph" else PERIODIC_TOL
 
 
 def check_settings(n_periods: int, window: int, tol: float, workers=None) -> None:
@@ -93,36 +116,6 @@ class PointSpec:
         return (self.direction, f"{self.ratio:.6g}")
 
 
-def steady(history, window: int, tol: float) -> bool:
-    """The last `window` periods each changed max and min of eta(L) by less
-    than tol x that period's wave height, and what drift is left, extrapolated
-    geometrically, is below tol x height too (history: list of (max, min)).
-
-    The drift left: with d_k the period-to-period change of an extreme and
-    S, S' the sums of |d_k| over the last window and the one before, the
-    changes shrink by q = (S / S')^(1/window) per period, so the extreme
-    still moves by about |d_last| q / (1 - q) (a geometric tail). A slowly
-    decaying transient (lr1: mode 1 decays over 2/beta_1 = 61 s, 20 periods)
-    changes by little per period but by much in all; q >= 1 is not steady."""
-    if len(history) < 2 * window + 1:
-        return False
-    h = np.asarray(history[-2 * window - 1:], dtype=float)
-    height = h[-window:, 0] - h[-window:, 1]
-    if not np.all(height > 0):
-        return False
-    d = np.abs(np.diff(h, axis=0))                 # (2 window, 2): changes of max and min
-    if np.any(d[-window:] > tol * height[:, None]):
-        return False
-    last, before = d[-window:].sum(axis=0), d[:window].sum(axis=0)
-    for j in range(2):
-        if last[j] == 0.0:
-            continue
-        q = (last[j] / before[j]) ** (1.0 / window) if before[j] > 0 else np.inf
-        if not q < 1.0 or d[-1, j] * q / (1.0 - q) > tol * height[-1]:
-            return False
-    return True
-
-
 class _Stopped(Exception):
     """should_stop() said so: abandon the point or the sweep."""
 
@@ -135,6 +128,61 @@ class SweepInterrupted(Exception):
         self.done, self.total, self.out_dir = done, total, out_dir
 
 
+def _observations(ext, trace, n_probes: int, ship: bool):
+    """One period's values in VALUES (+ SHIP_VALUES) order [m, rad]: the
+    crests at the probes and the trough at x/L = 1, each from the period's
+    mean level at its probe, then those mean levels; the roll amplitude
+    (NaN for eta where the ship is alone)."""
+    if n_probes:
+        mean = trace[:3].mean(axis=1)
+        eta = [ext[0, 0] - mean[0], ext[1, 0] - mean[1], ext[2, 0] - mean[2], ext[2, 1] - mean[2], *mean]
+    else:
+        eta = [np.nan] * len(VALUES)
+    return eta + ([0.5 * (ext[-1, 0] - ext[-1, 1])] if ship else [])
+
+
+def _periodic_row(obs, traces, window: int):
+    """Values of the last period, each within +- the bounded distance to the
+    periodic state (fmus.steady.periodic_distance, in units of its signal's
+    amplitude; a crest from the mean level moves by twice the signal)."""
+    dist = steady_test.periodic_distance(traces, window)
+    last = traces[-1]
+    amp = 0.5 * (last.max(axis=1) - last.min(axis=1))
+    scale = [2 * amp[0], 2 * amp[1], 2 * amp[2], 2 * amp[2], amp[0], amp[1], amp[2]] if last.shape[0] > 1 else \
+        [np.nan] * len(VALUES)
+    scale += [amp[-1]] if len(obs[-1]) > len(VALUES) else []
+    return [(v, v - dist * a, v + dist * a) for v, a in zip(obs[-1], scale)], 1
+
+
+def _stochastic_row(obs, window: int):
+    """Each value as its fitted limit (fmus.steady.fitted_limit), or, before
+    MIN_PERIODS, the mean of the last `window` periods with NaN bounds."""
+    x = np.asarray(obs, dtype=float)
+    out = []
+    for j in range(x.shape[1]):
+        if x.shape[0] >= steady_test.MIN_PERIODS and np.isfinite(x[:, j]).all():
+            e = steady_test.fitted_limit(x[:, j])
+            out.append((e.value, e.lo, e.hi))
+        else:
+            out.append((float(np.mean(x[-window:, j])), np.nan, np.nan))
+    return out, x.shape[0] if x.shape[0] >= steady_test.MIN_PERIODS else min(window, x.shape[0])
+
+
+def _stochastic_ended(obs, tol: float, ship: bool) -> bool:
+    """The SPH point's test on the crests at the probes (scale: the crest),
+    the trough and the mean level at x/L = 1 (scale: the wave height there:
+    a mean level that still drifts keeps the point running, docs/steady.md)
+    and, with [ship], the roll amplitude; scales from the last 10 periods."""
+    x = np.asarray(obs, dtype=float)
+    recent = np.abs(x[-10:].mean(axis=0))
+    height = recent[2] + recent[3]
+    cols, scales = ([0, 1, 2, 3, 6], [recent[0], recent[1], recent[2], height, height]) \
+        if np.isfinite(x[:, 0]).all() else ([], [])
+    if ship:
+        cols, scales = cols + [len(VALUES)], scales + [recent[len(VALUES)]]
+    return steady_test.stochastic_steady([x[:, j] for j in cols], scales, tol)[0]
+
+
 def compute_point(spec: PointSpec, previous=None, should_stop=None, on_period=None):
     """Run one frequency; previous: (row, state) of the chain's previous point,
     or None to start from rest. Returns (row, final state or None if the run
@@ -143,7 +191,11 @@ def compute_point(spec: PointSpec, previous=None, should_stop=None, on_period=No
     chain's continuation, and the SPH point starts under its wave.
     should_stop() is polled after every period: when true, the point is
     abandoned (_Stopped). on_period(extremes) sees each period's (max, min) of
-    eta at the probes [m] (benchmarks follow a transient with it)."""
+    eta at the probes [m] (benchmarks follow a transient with it).
+
+    The point ends by the periodic test (modal system, ship alone or with
+    the modal tank) or the stochastic one (an SPH tank), fmus/steady.py, or
+    at spec.max_periods (steady = 0)."""
     scene = spec.scene
     omega = spec.ratio * (scene.omega_r if scene.ship is None else scene.ship.natural_frequency)
     x = [p * scene.tank.length for p in PROBES]
@@ -159,7 +211,8 @@ def compute_point(spec: PointSpec, previous=None, should_stop=None, on_period=No
         import numba
 
         numba.set_num_threads(spec.threads)
-    if scene.ship is not None:
+    ship = scene.ship is not None
+    if ship:
         from fmus.ship_loop import ShipPeriods
 
         stepper, fatal = ShipPeriods(scene, omega, x, state0), 1
@@ -172,7 +225,9 @@ def compute_point(spec: PointSpec, previous=None, should_stop=None, on_period=No
         from sph_core.sweep import SPHPeriods
 
         stepper, fatal = SPHPeriods(spec.sph_config, scene.motion_config(), omega, x, state0, wave=wave), 1
-    extremes, history, worst, is_steady = [], [], 0, False
+    stochastic = spec.solver == "sph"
+    n_probes = stepper.trace.shape[0] - ship
+    obs, traces, worst, is_steady = [], [], 0, False
     for _ in range(spec.max_periods):
         if should_stop is not None and should_stop():
             raise _Stopped()
@@ -180,25 +235,29 @@ def compute_point(spec: PointSpec, previous=None, should_stop=None, on_period=No
         worst = max(worst, code)
         if code == fatal:
             break
-        extremes.append(ext)
-        history.append((ext[-1, 0], ext[-1, 1]))  # eta at x/L = 1, or the ship's roll
+        obs.append(_observations(ext, stepper.trace, n_probes, ship))
+        traces = (traces + [stepper.trace.copy()])[-(2 * spec.window + 1):]
         if on_period is not None:
             on_period(ext)
-        if code != 0:  # left the solver's range: the point ends there (valid = 0)
+        if code != 0:  # left the solver's range: the point ends here (valid = 0)
             break
-        if steady(history, spec.window, spec.tol):
-            is_steady = True
+        if stochastic:
+            is_steady = _stochastic_ended(obs, spec.tol, ship)
+        else:
+            is_steady = steady_test.periodic_distance(traces, spec.window) <= spec.tol
+        if is_steady:
             break
-    rows_ext = len(PROBES) + (scene.ship is not None)
-    last = np.array(extremes[-spec.window:]) if extremes else np.full((1, rows_ext, 2), np.nan)
-    if last.shape[1] < len(PROBES):  # the ship alone: no free surface
-        last = np.concatenate([np.full((last.shape[0], len(PROBES), 2), np.nan), last], axis=1)
-    row = {"omega_ratio": float(spec.ratio), "direction": spec.direction,
-           "eta_095_max": float(last[:, 0, 0].max()), "eta_099_max": float(last[:, 1, 0].max()),
-           "eta_100_max": float(last[:, 2, 0].max()), "eta_100_min": float(last[:, 2, 1].min()),
-           "valid": int(worst == 0), "periods": len(history), "steady": int(is_steady)}
-    if scene.ship is not None:
-        row["roll_max"] = float(0.5 * (last[:, -1, 0].max() - last[:, -1, 1].min()))
+    names = VALUES + (SHIP_VALUES if ship else ())
+    if not obs:
+        values, used = [(np.nan, np.nan, np.nan)] * len(names), 0
+    elif stochastic:
+        values, used = _stochastic_row(obs, spec.window)
+    else:
+        values, used = _periodic_row(obs, traces, spec.window)
+    row = {"omega_ratio": float(spec.ratio), "direction": spec.direction}
+    for name, (v, lo, hi) in zip(names, values):
+        row.update({name: float(v), name + "_lo": float(lo), name + "_hi": float(hi)})
+    row.update({"valid": int(worst == 0), "periods": len(obs), "periods_used": int(used), "steady": int(is_steady)})
     if spec.start == "modal":  # the chain goes on from the modal state; the SPH state rides along
         return row, (None if modal_y is None else {**stepper.state(), "y": modal_y})
     return row, (None if worst == fatal else stepper.state())
@@ -215,17 +274,17 @@ def modal_steady(spec: PointSpec, omega: float, x, state0=None, should_stop=None
     from modal_core.sweep import ModalPeriods
 
     stepper = ModalPeriods(modal_config(spec.scene), spec.scene.motion_config(), omega, x, state0)
-    history = []
-    for _ in range(MODAL_START_PERIODS):
+    traces = []
+    for k in range(MODAL_START_PERIODS):
         if should_stop is not None and should_stop():
             raise _Stopped()
         ext, code = stepper.period()
         if code != VALID:
             print(f"slosh: omega/omega_r = {spec.ratio:g}: the modal system left its range after "
-                  f"{len(history) + 1} period(s); the SPH point starts from rest", file=sys.stderr)
+                  f"{k + 1} period(s); the SPH point starts from rest", file=sys.stderr)
             return None
-        history.append((ext[-1, 0], ext[-1, 1]))
-        if steady(history, spec.window, spec.tol):
+        traces = (traces + [stepper.trace.copy()])[-(2 * spec.window + 1):]
+        if steady_test.periodic_distance(traces, spec.window) <= MODAL_START_TOL:
             break
     return stepper.state()["y"]
 
@@ -253,14 +312,63 @@ class SweepMismatch(ValueError):
     """The folder holds a sweep of another scene or with other settings."""
 
 
+class SweepLocked(ValueError):
+    """Another process is writing the sweep folder."""
+
+
+def lock_folder(folder: Path) -> int:
+    """An exclusive lock on folder/rao.lock for this process (flock: released
+    when the process ends, however it ends), with the holder written in it.
+    Returns the descriptor to keep open; SweepLocked names the holder."""
+    import fcntl
+    import socket
+    import sys
+    import time
+
+    folder.mkdir(parents=True, exist_ok=True)
+    fd = os.open(folder / "rao.lock", os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        holder = (os.pread(fd, 1000, 0).decode(errors="replace").strip().splitlines() or ["another process"])[0]
+        os.close(fd)
+        raise SweepLocked(f"--out: {folder} is being written by {holder}; wait for it to end, or run this part "
+                          f"into another --out and join the folders with slosh rao-merge") from None
+    os.ftruncate(fd, 0)
+    os.pwrite(fd, (f"pid {os.getpid()} on {socket.gethostname()} since "
+                   f"{time.strftime('%Y-%m-%d %H:%M:%S')} ({' '.join(sys.argv[:1] + sys.argv[1:8])})\n").encode(), 0)
+    return fd
+
+
 class SweepFolder:
     """rao.csv, states/ and sweep.json (the scene and settings the points were
     computed with) of one sweep: finished points survive a kill, and are
-    never mixed with points of another scene or other settings."""
+    never mixed with points of another scene or other settings. The folder
+    is locked while this object is open (close(), or a with block): a second
+    writer is refused with a line that names the first."""
 
     def __init__(self, out_dir, identity: dict, force=False, columns=COLUMNS):
         self.dir, self.columns = Path(out_dir), columns
         self.csv, self.states, self.ident = self.dir / "rao.csv", self.dir / "states", self.dir / "sweep.json"
+        self._lock = lock_folder(self.dir)
+        try:
+            self._open(identity, force)
+        except BaseException:
+            self.close()
+            raise
+
+    def close(self) -> None:
+        if self._lock is not None:
+            os.close(self._lock)  # releases the flock
+            self._lock = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.close()
+
+    def _open(self, identity: dict, force: bool) -> None:
         old = json.loads(self.ident.read_text()) if self.ident.exists() else None
         if old is not None and old != identity or old is None and self.csv.exists():
             if not force:
@@ -390,7 +498,7 @@ def chains(scene, ratios, direction, solver, max_periods, window, tol, threads=0
     return [[spec(r, d) for r in (ratios[::-1] if d == "down" else ratios)] for d in dirs]
 
 
-def sweep(scene, ratios, direction="up", out_dir=".", n_periods=300, window=5, solver="modal", tol=5e-3,
+def sweep(scene, ratios, direction="up", out_dir=".", n_periods=300, window=5, solver="modal", tol=None,
           scheduler="local", workers=None, should_stop=None, force=False, start=None) -> list:
     """Run (or finish) the sweep into out_dir; scheduler: 'serial' (this
     process), 'local' (a Dask LocalCluster) or the address of a Dask scheduler.
@@ -404,6 +512,7 @@ def sweep(scene, ratios, direction="up", out_dir=".", n_periods=300, window=5, s
         raise ValueError(f"--solver must be one of {list(SOLVERS)}, got {solver!r}")
     if scene.ship is None and (scene.motion.sway is None or scene.motion.table is not None):
         raise ValueError("slosh rao sweeps the sway frequency: the scene needs [motion.sway] (or [ship])")
+    tol = default_tol(solver) if tol is None else tol
     check_settings(n_periods, window, tol, workers)
     start = start_of(solver, direction, start, scene.ship is not None)
     swept = ("name", "plots", "motion.sway.omega", "motion.sway.omega_ratio",  # fields that do not change a point
@@ -412,8 +521,25 @@ def sweep(scene, ratios, direction="up", out_dir=".", n_periods=300, window=5, s
                 "--solver": solver, "--periods": n_periods, "--window": window, "--tol": tol,
                 **({} if start == ("rest" if direction == "none" else "previous") else {"--start": start})}
     # (--start enters the identity only where it differs from the starts of before it existed)
-    folder = SweepFolder(out_dir, json.loads(json.dumps(identity, default=str)), force,
-                         SHIP_COLUMNS if scene.ship is not None else COLUMNS)
+    with SweepFolder(out_dir, json.loads(json.dumps(identity, default=str)), force,
+                     SHIP_COLUMNS if scene.ship is not None else COLUMNS) as folder:
+        rows = _sweep_into(folder, scene, ratios, direction, solver, n_periods, window, tol, scheduler, workers,
+                           should_stop, start, out_dir)
+    if scene.plots:
+        from fmus.plots import plot_rao
+
+        alone = None
+        if scene.ship is not None and solver != "none":  # the ship alone beside it: seconds, in alone/
+            alone = sweep(replace(scene, plots=False), ratios, direction, Path(out_dir) / "alone", n_periods,
+                          window, "none", None if solver == "sph" else tol, "serial", should_stop=should_stop,
+                          force=force)
+        plot_rao(scene, rows, Path(out_dir) / "rao.png", solver, alone)
+    return rows
+
+
+def _sweep_into(folder, scene, ratios, direction, solver, n_periods, window, tol, scheduler, workers,
+                should_stop, start, out_dir) -> list:
+    """The points of the sweep not yet in the (locked) folder, then its rows in plan order."""
     done = folder.finished()
     cores = os.cpu_count() or 1
     independent = direction == "none" or start == "modal"  # points that need no other point's SPH state
@@ -446,15 +572,53 @@ def sweep(scene, ratios, direction="up", out_dir=".", n_periods=300, window=5, s
         progress.close()
     rows = [done[s.key] for chain in plan for s in chain]
     folder.rewrite(rows)
-    if scene.plots:
-        from fmus.plots import plot_rao
-
-        alone = None
-        if scene.ship is not None and solver != "none":  # the ship alone beside it: seconds, in alone/
-            alone = sweep(replace(scene, plots=False), ratios, direction, Path(out_dir) / "alone", n_periods,
-                          window, "none", tol, "serial", should_stop=should_stop, force=force)
-        plot_rao(scene, rows, Path(out_dir) / "rao.png", solver, alone)
     return rows
+
+
+def merge(out_dir, sources) -> list:
+    """Join sweep folders of one sweep (the same sweep.json: the same scene and
+    settings, any frequency range or branch) into out_dir, which may hold
+    points of it already: every point with its state, rows in sweep order
+    (up ascending, down descending, none ascending). A point that two folders
+    hold with different values is refused (ValueError naming it), and so is a
+    folder of another sweep (SweepMismatch). `slosh rao` run again into
+    out_dir then computes only what is missing."""
+    sources = [Path(s) for s in sources]
+    idents = {}
+    for src in sources:
+        if not (src / "sweep.json").exists():
+            raise SweepMismatch(f"slosh rao-merge: {src} holds no sweep (no sweep.json)")
+        idents[src] = json.loads((src / "sweep.json").read_text())
+    first = idents[sources[0]]
+    for src, ident in idents.items():
+        if ident != first:
+            keys = ", ".join(sorted(k for k in set(ident) | set(first) if ident.get(k) != first.get(k)))
+            raise SweepMismatch(f"slosh rao-merge: {src} holds another sweep than {sources[0]}; it differs in {keys}")
+    columns = SHIP_COLUMNS if any(k.startswith("ship.") for k in first) else COLUMNS
+    with SweepFolder(out_dir, first, False, columns) as out:
+        rows, origin = out.finished(), {}
+        for key in rows:
+            origin[key] = out.dir
+        for src in sources:
+            if src.resolve() == out.dir.resolve():
+                continue
+            part = SweepFolder(src, first, False, columns)
+            try:
+                for key, row in part.finished().items():
+                    if key in rows and _format(rows[key]) != _format(row):
+                        raise ValueError(f"slosh rao-merge: point {key[0]} {key[1]} is in {origin[key]} and {src} "
+                                         f"with different values; remove it from one of them")
+                    if key not in rows:
+                        state = part.load_state(key)
+                        if state is not None:
+                            write_atomic(out._state_path(key), pack(state))
+                        rows[key], origin[key] = row, src
+            finally:
+                part.close()
+        order = {"up": 1.0, "none": 1.0, "down": -1.0}
+        merged = sorted(rows.values(), key=lambda r: (r["direction"], order[r["direction"]] * r["omega_ratio"]))
+        out.rewrite(merged)
+    return merged
 
 
 def resume_points(plan, done, folder) -> list:

@@ -119,7 +119,9 @@ class ShipLoop:
 class ShipPeriods:
     """One wave frequency of a ship sweep: period() -> (extremes (n_probes + 1, 2):
     max, min of eta [m] at each probe and, last, of the roll [rad] over the
-    period; validity code: 0, or 1 once the solver left its range or failed)."""
+    period; validity code: 0, or 1 once the solver left its range or failed).
+    `trace` (n_probes + 1, n) holds the same values after each of the
+    period's n communication steps."""
 
     def __init__(self, scene, omega: float, probes_x, state0=None):
         warm = state0 is not None
@@ -131,7 +133,8 @@ class ShipPeriods:
         self.T = 2.0 * np.pi / omega
         self.n = int(np.ceil(self.T / scene.run.comm_step - 1e-9))
         self.t, self.failed = 0.0, False
-        self.nprobes = len(probes_x)
+        self.nprobes = len(probes_x) if self.loop.solver is not None else 0  # the ship alone: the roll only
+        self.trace = np.zeros((self.nprobes + 1, self.n))
 
     def _valid(self) -> bool:
         s = self.loop.solver
@@ -146,6 +149,7 @@ class ShipPeriods:
             for k in range(self.n):
                 self.loop.step(self.t + k * h, h)
                 values = np.append(self.loop.elevations(), self.loop.ship.phi)
+                self.trace[:, k] = values
                 ext[:, 0] = np.maximum(ext[:, 0], values)
                 ext[:, 1] = np.minimum(ext[:, 1], values)
         except Exception:  # the solver failed (SPHFailure) or the roll diverged: the point ends here

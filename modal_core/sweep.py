@@ -20,10 +20,11 @@ from modal_core.rhs import rk4_step, sums_work
 @nb.njit(cache=True, nogil=True)
 def integrate_forced(y, t0, dt, nsteps, record_from, steps_per_check, params, breaks, mcoefs, g,
                      xprobe, h, length, k, mk, M, inv_inertia, beta, steepness_limit,
-                     scratch, fw, extremes):
+                     scratch, fw, extremes, trace):
     """RK4 from t0 over nsteps of dt with the exact forcing of the motion
     (params, breaks, mcoefs); extremes[p] = (max, min) of eta(xprobe[p]) over
-    steps >= record_from. Returns the worst validity code met."""
+    steps >= record_from, and trace[p, s - record_from] = eta(xprobe[p]) after
+    step s (where trace has room). Returns the worst validity code met."""
     kin = np.zeros(9)
     worst = VALID
     n = mk.size
@@ -47,6 +48,8 @@ def integrate_forced(y, t0, dt, nsteps, record_from, steps_per_check, params, br
                     eta += y[m] * np.cos((m + 1) * k * xprobe[p])
                 extremes[p, 0] = max(extremes[p, 0], eta)
                 extremes[p, 1] = min(extremes[p, 1], eta)
+                if s + 1 - record_from < trace.shape[1]:
+                    trace[p, s + 1 - record_from] = eta
         if (s + 1) % steps_per_check == 0 or s + 1 == nsteps:
             code, _, _ = validity_code(y, h, k, length, steepness_limit, 4 * n + 1)
             worst = max(worst, code)
@@ -60,7 +63,8 @@ class ModalPeriods:
     omega (exact forcing at the RK4 stages, dt = period / ceil(period/dt_auto)),
     from rest (with the scene's ramp) or from the state y0 of the previous
     frequency (no ramp). period() returns (extremes (n_probes, 2): max, min of
-    eta [m] over that period, worst validity code)."""
+    eta [m] over that period, worst validity code); `trace` (n_probes, n)
+    holds that period's eta after each of its n steps."""
 
     def __init__(self, config: ModalConfig, motion: MotionConfig, omega: float, probes_x, y0=None):
         self.config, self.coefs = config, ModalCoefficients(config)
@@ -72,6 +76,7 @@ class ModalPeriods:
         self.y = np.zeros(2 * config.modes) if y0 is None else np.array(y0["y"], dtype=float)
         self.scratch = np.zeros((6, 2 * config.modes))
         self.fw = sums_work(config.modes, config.sums)
+        self.trace = np.zeros((self.xprobe.size, self.n))
         self.t = 0.0
 
     def period(self):
@@ -79,7 +84,7 @@ class ModalPeriods:
         ext = np.zeros((self.xprobe.size, 2))
         code = integrate_forced(self.y, self.t, self.T / self.n, self.n, 0, self.n, self.params, self.breaks,
                                 self.mcoefs, c.g, self.xprobe, c.depth, c.length, k.k, k.mk, k.M,
-                                k.inv_inertia, k.beta, c.steepness_limit, self.scratch, self.fw, ext)
+                                k.inv_inertia, k.beta, c.steepness_limit, self.scratch, self.fw, ext, self.trace)
         self.t += self.T
         return ext, int(code)
 

@@ -170,7 +170,10 @@ def exit_status(result, interrupted: bool) -> int:
 def cmd_rao(args):
     from fmus.rao import SweepInterrupted, check_settings, parse_range, start_of, sweep
 
-    check_settings(args.periods, args.window, args.tol, args.workers)  # sweep() checks them again, as a library
+    from fmus.rao import default_tol
+
+    tol = default_tol(args.solver) if args.tol is None else args.tol
+    check_settings(args.periods, args.window, tol, args.workers)  # sweep() checks them again, as a library
     _check_scheduler(args.scheduler)
     ratios = parse_range(args.omega_ratio)
     scene = _scene(args)
@@ -179,7 +182,7 @@ def cmd_rao(args):
     t0 = time.perf_counter()
     try:
         with StopRequest() as stop:
-            rows = sweep(scene, ratios, args.direction, out, args.periods, args.window, args.solver, args.tol,
+            rows = sweep(scene, ratios, args.direction, out, args.periods, args.window, args.solver, tol,
                          args.scheduler, args.workers, should_stop=stop.requested, force=args.force,
                          start=args.start)
     except SweepInterrupted as exc:
@@ -197,6 +200,14 @@ def cmd_rao(args):
     bad = [r for r in rows if not r["valid"]]
     if bad:
         print(f"  {len(bad)} point(s) left the solver's range (valid = 0 in rao.csv)")
+
+
+def cmd_rao_merge(args):
+    from fmus.rao import merge
+
+    rows = merge(args.out, args.folders)
+    print(f"{len(rows)} points in {Path(args.out) / 'rao.csv'} (from {', '.join(args.folders)}); "
+          f"slosh rao with the sweep's command and --out {args.out} computes what is missing")
 
 
 def _check_scheduler(value):
@@ -377,10 +388,11 @@ def build_parser():
                         "none, else modal for SPH, previous for the modal system")
     q.add_argument("--periods", type=int, default=300, help="most forcing periods per frequency")
     q.add_argument("--window", type=int, default=5,
-                   help="periods that must be steady, and over which the extremes are taken")
-    q.add_argument("--tol", type=float, default=5e-3,
-                   help="steady: period-to-period change of max and min of eta(L), and the drift left "
-                        "(extrapolated), below tol x wave height")
+                   help="periods over which the periodic test measures the contraction (and an unfinished SPH point is averaged)")
+    q.add_argument("--tol", type=float,
+                   help="steady: modal and ship, the bounded distance to the periodic state below tol x "
+                        "amplitude (default 0.005); SPH, the 95%% half-width of each crest below tol x crest, "
+                        "no drift left (default 0.02); docs/steady.md")
     q.add_argument("--scheduler", default="local",
                    help="'local' (a Dask LocalCluster), 'serial' (this process) or a Dask scheduler address")
     q.add_argument("--workers", type=int, help="Dask workers of the local cluster (default: chains, cores)")
@@ -388,6 +400,10 @@ def build_parser():
     q.add_argument("--force", action="store_true",
                    help="start over in a folder that holds a sweep of another scene or other settings")
     q.set_defaults(fn=cmd_rao)
+    q = sub.add_parser("rao-merge", help="join sweep folders of one sweep (parts run by other processes)")
+    q.add_argument("folders", nargs="+", help="sweep folders of the same sweep (same sweep.json)")
+    q.add_argument("--out", required=True, help="the folder they are joined into (it may hold points already)")
+    q.set_defaults(fn=cmd_rao_merge)
     q = sub.add_parser("reproduce", help="the paper's figures 3-13 and a report (--quick or --full)")
     mode = q.add_mutually_exclusive_group()
     mode.add_argument("--quick", action="store_true", help="coarse settings, minutes (the default)")

@@ -335,6 +335,12 @@ class SPHSolver:
                          self.lattice.dx_y / 4.0, self.cfg.depth, out)
         return out
 
+    def volume_level(self) -> float:
+        """[m] the liquid's volume per unit breadth, sum m_i / rho_i, over the
+        tank length, minus the depth: the rise of the mean level that a change
+        of the particles' density alone makes (mass is fixed)."""
+        return float(np.sum(self.mass / self.S[4]) / self.cfg.length - self.cfg.depth)
+
     def pressures(self, px, py) -> np.ndarray:
         """Pressure [Pa] at points (px, py): Shepard interpolation of the fluid
         particles' pressures, sum p_j W V_j / sum W V_j (0 where no fluid is near)."""

@@ -18,7 +18,11 @@ class SPHPeriods:
     """period() -> (extremes (n_probes, 2): max, min of eta [m] over the period,
     code 0, or 1 once the SPH run failed). The probes are read `samples` times
     a period, at equal intervals that the solver divides into its own steps
-    (sized by the state); the kinematics are exact at each step's start."""
+    (sized by the state); the kinematics are exact at each step's start.
+    After each period, `trace` (n_probes, samples) holds its readings of eta
+    [m] and `level` the period mean of the liquid's volume level [m]: its
+    volume sum m_i / rho_i per unit breadth over L, minus the depth (a weakly
+    compressible liquid whose density falls rises by that much everywhere)."""
 
     def __init__(self, cfg: SPHConfig, motion: MotionConfig, omega: float, probes_x, state0=None,
                  samples=SAMPLES_PER_PERIOD, wave=None):
@@ -33,21 +37,27 @@ class SPHPeriods:
         self.samples = samples
         self.t = 0.0
         self.failed = None
+        self.trace = np.zeros((self.solver.probes_x.size, samples))
+        self.level = 0.0
 
     def period(self):
         s, h = self.solver, self.T / self.samples
         ext = np.array([[-np.inf, np.inf]] * s.probes_x.size)
         if self.failed:
             return ext, 1
+        level = 0.0
         try:
             for k in range(self.samples):
                 s.advance(self.t + k * h, h, self.motion)
                 eta = s.elevations()
+                self.trace[:, k] = eta
                 ext[:, 0] = np.maximum(ext[:, 0], eta)
                 ext[:, 1] = np.minimum(ext[:, 1], eta)
+                level += s.volume_level()
         except SPHFailure as exc:
             self.failed = str(exc)
             return ext, 1
+        self.level = level / self.samples
         self.t += self.T
         return ext, 0
 

@@ -224,7 +224,7 @@ def test_rk4_converges_to_the_reference_at_fourth_order():
         ext = np.zeros((1, 2))
         sw.integrate_forced(y, 0.0, T / spp, 5 * spp, 0, spp, params, breaks, mcoefs, G, np.zeros(1),
                             c.depth, c.length, cc.k, cc.mk, cc.M, cc.inv_inertia, cc.beta, 1.0,
-                            np.zeros((6, 32)), sw.sums_work(16, "direct"), ext)
+                            np.zeros((6, 32)), sw.sums_work(16, "direct"), ext, np.zeros((1, 0)))
         errs.append(np.abs(y - ref).max())
     order = np.log2(errs[0] / errs[1])
     report("rk4 order", err_40=errs[0], err_80=errs[1], order=order)

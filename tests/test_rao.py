@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from fmus.archive import unpack
-from fmus.rao import compute_point, chains, parse_range, steady, sweep
+from fmus.rao import compute_point, chains, parse_range, sweep
 from scene import load_scene
 
 pytestmark = pytest.mark.integration
@@ -63,18 +63,14 @@ def test_steady_state_is_detected_or_reported():
     seen = []
     settled, _ = compute_point(calm, on_period=seen.append)
     assert settled["steady"] == 1 and settled["periods"] < 200
-    # on_period sees every period's extremes; the row's maximum is that of the last window
-    assert len(seen) == settled["periods"] and max(e[-1, 0] for e in seen[-5:]) == settled["eta_100_max"]
+    # on_period sees every period's extremes; the row's crest (from the mean level) is the last period's
+    assert len(seen) == settled["periods"]
+    assert settled["eta_100_max"] + settled["eta_100_mean"] == pytest.approx(seen[-1][-1, 0], rel=1e-12)
     beat = chains(load_scene("lr2"), [0.99], "none", "modal", 120, 5, 5e-3)[0][0]
     row, _ = compute_point(beat)
     print(f"MEASURED steady detection: lr1 0.8 steady after {settled['periods']} periods; "
           f"lr2 0.99 steady = {row['steady']} after {row['periods']}")
     assert row["steady"] == 0 and row["periods"] == 120
-    assert not steady([(1.0, -1.0), (1.05, -1.0), (1.1, -1.0)], 1, 0.01)  # still moving: 2.4% of the height
-    assert steady([(1.0, -1.0)] * 3, 1, 0.01)  # periodic
-    fast = [(1.0 + 0.01 * 0.5 ** k, -1.0) for k in range(11)]   # halves each period: the tail is as large as the last change
-    slow = [(1.0 + 0.2 * 0.99 ** k, -1.0) for k in range(11)]   # 0.2% per period, but 20% still to go
-    assert steady(fast, 5, 0.005) and not steady(slow, 5, 0.005)
 
 
 def test_killed_sweep_restarts_to_the_same_csv(serial, tmp_path):
