@@ -60,20 +60,11 @@ def measured_noise(y: np.ndarray) -> dict:
             "phi": float((r[1:] @ r[:-1]) / (r @ r))}
 
 
-def synthetic(rng, n, mu, a, tau, sigma, phi) -> np.ndarray:
-    e = np.empty(n)
-    e[0] = rng.normal(0.0, sigma)
-    z = rng.normal(0.0, sigma * np.sqrt(1.0 - phi * phi), n)
-    for k in range(1, n):
-        e[k] = phi * e[k - 1] + z[k]
-    return mu + a * np.exp(-np.arange(n) / tau) + e
-
-
 def coverage(p: dict, tol: float, seeds: int, n_max: int) -> dict:
     """The sweep's test on synthetic series of one crest (its own scale)."""
     held, ends = 0, []
     for seed in range(seeds):
-        x = synthetic(np.random.default_rng(seed), n_max, **{k: p[k] for k in ("mu", "a", "tau", "sigma", "phi")})
+        x = steady.model_series(seed, n_max, **{k: p[k] for k in ("mu", "a", "tau", "sigma", "phi")})
         est = None
         for n in range(steady.MIN_PERIODS, n_max + 1):
             ok, (est,) = steady.stochastic_steady([x[:n]], [abs(p["mu"])], tol)

@@ -120,7 +120,7 @@ def plot_rao(scene, rows, out_path, solver="modal", alone=None) -> Path:
     if scene.ship is None:
         kinds = draw_rao(ax, rows, "eta_100_max", scene.fluid.depth, solver)
         ax.set_xlabel("omega/omega_r [-]")
-        ax.set_ylabel("steady crest eta/h [-] at x/L = 1")
+        ax.set_ylabel("steady crest eta/h [-] at x/L = 1, from the mean level")
         ax.set_title(f"{scene.name}: response amplitude operator ({solver})")
     else:
         kinds = draw_rao(ax, rows, "roll_max", 1.0, "ship alone" if solver == "none" else f"ship + {solver} tank")

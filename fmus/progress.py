@@ -23,7 +23,8 @@ class Progress:
         self._last = 0.0 if self.tty else self.start  # a log's first line comes after log_every
         self._first = None  # done at the first update
 
-    def update(self, done: float, force=False) -> None:
+    def update(self, done: float, force=False, detail: str = "") -> None:
+        """done of total; detail: what is under way (e.g. the period of a sweep point)."""
         now = time.perf_counter()
         if self._first is None:
             self._first = done
@@ -34,7 +35,7 @@ class Progress:
         rate = (done - self._first) / wall if wall > 0.0 else 0.0
         eta = (self.total - done) / rate if rate > 0.0 else float("nan")
         line = (f"{self.label} = {done:.4g}/{self.total:.4g} {self.unit}  wall {wall:.1f} s  "
-                f"remaining ~{eta:.1f} s")
+                f"remaining ~{eta:.1f} s" + (f"  ({detail})" if detail else ""))
         self.stream.write(f"\r{line}   " if self.tty else f"slosh: {line}\n")
         self.stream.flush()
 

@@ -562,7 +562,10 @@ def _sweep_into(folder, scene, ratios, direction, solver, n_periods, window, tol
         if scheduler == "serial":
             for chain, previous in todo:
                 for spec in chain:
-                    previous = compute_point(spec, previous, stop)
+                    periods = iter(range(1, spec.max_periods + 1))
+                    detail = f"{spec.direction} {spec.ratio:.6g}: period {{}}/{spec.max_periods}"
+                    previous = compute_point(spec, previous, stop, on_period=lambda _: progress.update(
+                        len(done), detail=detail.format(next(periods))))
                     finish(spec, previous)
         else:
             _run_dask(todo, finish, scheduler, n_workers, stop)

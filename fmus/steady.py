@@ -91,6 +91,19 @@ def fitted_limit(x, level: float = 0.95) -> Estimate:
     return Estimate(float(mu[i]), lo, hi, m, bool(left > 0.5 * (hi - lo)))
 
 
+def model_series(seed: int, n: int, mu: float, a: float, tau: float, sigma: float, phi: float) -> np.ndarray:
+    """n periods of the model fitted_limit assumes, for validation: mu + a
+    exp(-k / tau) + AR(1) noise of standard deviation sigma and lag-1
+    correlation phi, k = 0 .. n-1, from numpy's generator seeded by seed."""
+    rng = np.random.default_rng(seed)
+    e = np.empty(n)
+    e[0] = rng.normal(0.0, sigma)
+    z = rng.normal(0.0, sigma * np.sqrt(1.0 - phi * phi), n)
+    for k in range(1, n):
+        e[k] = phi * e[k - 1] + z[k]
+    return mu + a * np.exp(-np.arange(n) / tau) + e
+
+
 def stochastic_steady(series, scales, tol: float):
     """(steady, estimates) for the per-period series (a list of 1-D arrays),
     each ended when its half-width is below tol x its scale (a wave height or

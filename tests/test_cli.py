@@ -53,7 +53,9 @@ def test_rao_contract(tmp_path):
     assert main(["rao", "lr1", "--solver", "modal", "--omega-ratio", "0.9:1.0:0.05", "--direction", "both",
                  "--periods", "10", "--window", "2", "--out", str(tmp_path)]) == 0
     rows = list(csv.DictReader(open(tmp_path / "rao.csv")))
-    assert list(rows[0])[:6] == ["omega_ratio", "direction", "eta_095_max", "eta_099_max", "eta_100_max", "eta_100_min"]
+    values = ["eta_095_max", "eta_099_max", "eta_100_max", "eta_100_min", "eta_095_mean", "eta_099_mean", "eta_100_mean"]
+    assert list(rows[0]) == ["omega_ratio", "direction", *[c + s for c in values for s in ("", "_lo", "_hi")],
+                             "valid", "periods", "periods_used", "steady"]
     assert sorted((r["direction"], float(r["omega_ratio"])) for r in rows) == [
         ("down", 0.9), ("down", 0.95), ("down", 1.0), ("up", 0.9), ("up", 0.95), ("up", 1.0)]
     for r in rows:

@@ -40,3 +40,16 @@ def test_a_terminal_gets_one_line_rewritten():
     p.close()
     assert tty.getvalue().count("\r") == 3 and tty.getvalue().endswith("\n")
     assert tty.getvalue().count("\n") == 1
+
+
+def test_a_serial_sweep_counts_the_periods_of_the_point_under_way(monkeypatch, tmp_path):
+    """A sweep's progress line names the point under way and its period."""
+    import numpy as np
+
+    from fmus import rao
+    from scene import load_scene
+
+    log = io.StringIO()
+    monkeypatch.setattr(rao, "Progress", lambda total, **kw: Progress(total, stream=log, log_every=0.0, **kw))
+    rao.sweep(load_scene("lr1", ["output.plots=false"]), np.array([0.9]), "up", tmp_path, 12, 2, scheduler="serial")
+    assert "(up 0.9: period 12/12)" in log.getvalue() and "(up 0.9: period 1/12)" in log.getvalue()

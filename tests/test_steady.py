@@ -78,17 +78,6 @@ def test_modal_points_move_less_than_tol_when_periods_and_tol_are_tightened_tenf
     assert all(int(x["steady"]) for x in b.values()) and worst < 5e-3
 
 
-def synthetic(seed, n, mu, a, tau, sigma, phi):
-    """mu + a exp(-k / tau) + AR(1) noise of standard deviation sigma, k = 0 .. n-1."""
-    rng = np.random.default_rng(seed)
-    e = np.empty(n)
-    e[0] = rng.normal(0.0, sigma)
-    z = rng.normal(0.0, sigma * np.sqrt(1.0 - phi * phi), n)
-    for k in range(1, n):
-        e[k] = phi * e[k - 1] + z[k]
-    return mu + a * np.exp(-np.arange(n) / tau) + e
-
-
 def test_the_interval_covers_the_known_limit_of_series_like_the_sph():
     """200 series like the SPH crest at x/L = 1 at omega/omega_r = 1.02
     (h/dx = 6, docs/steady.md: a transient of +23% decaying in 5.5 periods,
@@ -102,7 +91,7 @@ def test_the_interval_covers_the_known_limit_of_series_like_the_sph():
     p = dict(mu=1.0, a=0.231, tau=5.5, sigma=0.046, phi=0.69)
     held, ends = 0, []
     for seed in range(200):
-        x = synthetic(seed, 300, **p)
+        x = steady.model_series(seed, 300, **p)
         for n in range(steady.MIN_PERIODS, 301):
             ok, (est,) = steady.stochastic_steady([x[:n]], [1.0], 0.05)
             if ok:
@@ -112,7 +101,7 @@ def test_the_interval_covers_the_known_limit_of_series_like_the_sph():
     print(f"MEASURED coverage {held / 200:.3f}, ended {len(ends) / 200:.3f}, periods median {np.median(ends)}")
     assert held / 200 >= 0.84 and len(ends) / 200 >= 0.95
     for rate, tol in ((3e-4, 0.02), (1e-3, 0.05)):
-        drift = 1.0 + rate * np.arange(300) + synthetic(1, 300, 0.0, 0.0, 1.0, 0.02, 0.5)
+        drift = 1.0 + rate * np.arange(300) + steady.model_series(1, 300, 0.0, 0.0, 1.0, 0.02, 0.5)
         assert not any(steady.stochastic_steady([drift[:n]], [1.0], tol)[0] for n in range(30, 301, 3))
 
 
