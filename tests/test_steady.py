@@ -80,7 +80,7 @@ def test_modal_points_move_less_than_tol_when_periods_and_tol_are_tightened_tenf
 
 def test_the_interval_covers_the_known_limit_of_series_like_the_sph():
     """200 series like the SPH crest at x/L = 1 at omega/omega_r = 1.02
-    (h/dx = 6, docs/steady.md: a transient of +23% decaying in 5.5 periods,
+    (h/dx = 6, fitted on its first 282 periods, docs/steady.md: a transient of +23% decaying in 5.5 periods,
     AR(1) noise of 4.6% with lag-1 correlation 0.69), each stopped by the
     sweep's test at tol = 0.05: the 95% interval holds the true limit in
     88.5% of them (measured; the bound 0.84 is that less two binomial
