@@ -68,7 +68,7 @@ def draw_rao(ax, rows, column, depth, label, marker="o", ls="-"):
     hollow one where it ran to --periods without, a cross where it left the
     solver's range; a bar over each point's bounds (column_lo, column_hi:
     the SPH's 95% interval, the modal distance bound) where rows have them.
-    Returns the kinds of point drawn ({"steady", "unsteady", "invalid"}),
+    Returns the kinds drawn ({"steady", "unsteady", "invalid", "bounds"}),
     for legend_rao."""
     kinds = set()
     for direction in ("up", "down", "none"):
@@ -87,6 +87,7 @@ def draw_rao(ax, rows, column, depth, label, marker="o", ls="-"):
             bar = np.isfinite(lo) & np.isfinite(hi)
             ax.errorbar(x[bar], y[bar], yerr=[y[bar] - lo[bar], hi[bar] - y[bar]], fmt="none", ecolor=c,
                         elinewidth=0.8, capsize=2)
+            kinds |= {"bounds"} if bar.any() else set()
         ax.plot(x[steady], y[steady], marker, ms=4, color=c, ls="none")
         ax.plot(x[~steady & ~invalid], y[~steady & ~invalid], marker, ms=4, color=c, mfc="none", ls="none")
         ax.plot(x[invalid], y[invalid], "x", ms=6, color=c, ls="none")
@@ -102,9 +103,10 @@ def legend_rao(ax, kinds) -> None:
 
     meaning = {"steady": ("o", "k", "steady state reached"),
                "unsteady": ("o", "none", "not steady within --periods"),
-               "invalid": ("x", "k", "left the solver's range (valid = 0)")}
+               "invalid": ("x", "k", "left the solver's range (valid = 0)"),
+               "bounds": ("|", "k", "bounds of the steady value")}
     handles, labels = ax.get_legend_handles_labels()
-    for k in ("steady", "unsteady", "invalid"):
+    for k in ("steady", "unsteady", "invalid", "bounds"):
         if k in kinds:
             m, face, text = meaning[k]
             handles.append(Line2D([], [], marker=m, color="k", mfc=face, ls="none"))
