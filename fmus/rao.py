@@ -61,7 +61,6 @@ STARTS = ("previous", "rest", "modal")  # where a point starts: see start_of
 MODAL_START_PERIODS = 1000  # most periods of a modal start's own run to steady, whatever --periods (seconds)
 PERIODIC_TOL = 5e-3  # default --tol of the modal and ship sweeps: 0.5% of the amplitude from the periodic state
 SPH_TOL = 0.02       # default --tol of an SPH sweep: the 95% half-width, 2% of the crest (docs/steady.md)
-MODAL_START_TOL = PERIODIC_TOL  # a modal start's own test, whatever the SPH's --tol
 
 
 def parse_range(text: str):
@@ -284,7 +283,7 @@ def modal_steady(spec: PointSpec, omega: float, x, state0=None, should_stop=None
                   f"{k + 1} period(s); the SPH point starts from rest", file=sys.stderr)
             return None
         traces = (traces + [stepper.trace.copy()])[-(2 * spec.window + 1):]
-        if steady_test.periodic_distance(traces, spec.window) <= MODAL_START_TOL:
+        if steady_test.periodic_distance(traces, spec.window) <= PERIODIC_TOL:  # whatever the SPH's --tol
             break
     return stepper.state()["y"]
 
