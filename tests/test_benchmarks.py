@@ -102,3 +102,27 @@ def test_instruction_count_child_runs_natively(bench, tmp_path, capsys):
     ic.child("roll_present", 1, str(lib))
     info = json.loads(capsys.readouterr().out.strip().splitlines()[-1])
     assert info["sph_steps"] >= 1 and info["particles"] > 0
+
+
+def test_cluster_pair_prototype_computes_todays_pass(bench):
+    """benchmarks/cluster_pairs.py: the block kernel's continuity and momentum
+    sums equal sph_core.forces.fluid_rhs on a disturbed lr1 layer (ghost walls,
+    h/dx = 6). Tolerance 2e-6 of each field's largest value: today's pass reads
+    float32 kernel gradients (6e-8 relative a pair, sph_core.neighbours) and du
+    is a small remainder of pressure terms that cancel (measured 3e-7); float32
+    lanes with float32 sums, 1e-3 (measured 1.5e-4). Every fluid pair within the
+    support is counted once: the runs cover the list's pairs and no slot twice."""
+    cp = bench("cluster_pairs")
+    s = cp.stage_state(6)
+    ref = np.zeros((3, s.nf))
+    cp.today(s, ref)
+    for (M, dtype), tol in (((4, np.float64), 2e-6), ((8, np.float32), 1e-3)):
+        lay = cp.ClusterLayout(s, M, dtype)
+        lay.load()
+        lay.rhs()
+        assert max(cp.deviation(lay.scatter(), ref)) < tol
+        assert lay.pairs >= s.nl_fluid.pairs
+        for ci in range(lay.n_fc):
+            slots = np.concatenate([np.arange(lo, hi) for lo, hi in
+                                    zip(lay.rlo[lay.rstart[ci]:lay.rstart[ci + 1]], lay.rhi[lay.rstart[ci]:lay.rstart[ci + 1]])])
+            assert slots.size == np.unique(slots).size
