@@ -5,9 +5,12 @@ interpreter that may lack everything else."""
 
 import atexit
 import gc
+import hashlib
 import importlib.util
+import json
 import os
 import shutil
+import stat
 import sys
 import tempfile
 from pathlib import Path
@@ -26,6 +29,9 @@ def check_requirements(requirements: dict, fmu: str) -> None:
                           f"or pythonfmu deploy -f {fmu}.fmu)")
 
 
+MANIFEST = "_manifest.json"  # relative path -> sha256 of every file of the bundle (fmus.bundle writes it)
+
+
 def code_cache() -> Path:
     """Where bundled code is kept between runs: $SLOSH_FMU_CODE_DIR, else the
     user cache folder ($XDG_CACHE_HOME, %LOCALAPPDATA% or ~/.cache) /slosh/fmu-code."""
@@ -35,29 +41,116 @@ def code_cache() -> Path:
     return Path(base) / "slosh" / "fmu-code"
 
 
+def file_hashes(folder: Path) -> dict:
+    """relative path (POSIX) -> sha256 of every file under folder, the manifest
+    and the caches (__pycache__: bytecode, numba's cache) excluded."""
+    out = {}
+    for path in sorted(folder.rglob("*")):
+        rel = path.relative_to(folder)
+        if path.is_file() and "__pycache__" not in rel.parts and rel.as_posix() != MANIFEST:
+            out[rel.as_posix()] = hashlib.sha256(path.read_bytes()).hexdigest()
+    return out
+
+
+class UnsafeFolder(Exception):
+    """A cache folder that others could write to."""
+
+
+def check_private(folder: Path) -> None:
+    """Raise UnsafeFolder unless folder is owned by this user and not writable
+    by group or others (POSIX; elsewhere the user's profile folders are private)."""
+    st = folder.stat()
+    if hasattr(os, "getuid") and st.st_uid != os.getuid():
+        raise UnsafeFolder(f"{folder} is owned by uid {st.st_uid}, not by this user (uid {os.getuid()})")
+    if os.name == "posix" and st.st_mode & 0o022:
+        raise UnsafeFolder(f"{folder} is writable by group or others (mode {stat.S_IMODE(st.st_mode):o})")
+
+
+def private_dirs(folder: Path) -> None:
+    """Create folder and its missing parents with mode 0o700, then check_private(folder)."""
+    missing = []
+    p = folder
+    while not p.exists():
+        missing.append(p)
+        p = p.parent
+    for p in reversed(missing):
+        try:
+            p.mkdir(mode=0o700)
+        except FileExistsError:  # another process made it
+            pass
+    check_private(folder)
+
+
+def _copy_private(src: Path, parent: Path) -> Path:
+    """A complete copy of src in a new private folder under parent (caches left out)."""
+    tmp = Path(tempfile.mkdtemp(prefix=f".{src.name}.", dir=parent))
+    try:
+        shutil.copytree(src, tmp, dirs_exist_ok=True, ignore=shutil.ignore_patterns("__pycache__"))
+        for path in [tmp, *tmp.rglob("*")]:
+            os.chmod(path, 0o700 if path.is_dir() else 0o600)
+    except OSError:
+        shutil.rmtree(tmp, ignore_errors=True)
+        raise
+    return tmp
+
+
 def settle(package_dir) -> str:
     """The folder to import the bundle's modules from. A host unpacks an FMU
     to a new temporary folder each time, and numba's on-disk cache is keyed
-    by the source file's path and time stamp, so the bundle is copied once
-    (atomically: a complete copy or none) to code_cache()/<bundle name> and
-    loaded from there; the name carries the code's hash, so a copy is never
-    stale. Where that folder cannot be written, the unpacked copy is used
-    (numba then compiles at every start)."""
+    by the source file's path and time stamp, so the bundle is copied once to
+    code_cache()/<bundle name> and loaded from there. What runs is what the
+    FMU carries: the copy is used only if its files hash as the bundle's
+    manifest says (no file changed, none added or missing) and the cache
+    folder and the copy are private to the user (check_private); a copy that
+    differs is replaced atomically (a complete copy or none). Where the cache
+    is not private or cannot be written, the unpacked files are used (numba
+    then compiles at every start), with one line on stderr saying why."""
     src = Path(package_dir)
-    target = code_cache() / src.name
-    if target.is_dir():
-        return str(target)
-    tmp = None
+    expected = json.loads((src / MANIFEST).read_text())
+    cache = code_cache()
+    target = cache / src.name
     try:
-        target.parent.mkdir(parents=True, exist_ok=True)
-        tmp = tempfile.mkdtemp(prefix=f".{src.name}.", dir=target.parent)
-        shutil.copytree(src, tmp, dirs_exist_ok=True, ignore=shutil.ignore_patterns("__pycache__"))
+        private_dirs(cache)
+        if target.is_dir():
+            check_private(target)
+            if file_hashes(target) == expected:
+                return str(target)
+            _warn(f"the cached copy {target} differs from the FMU's code; replaced")
+            _replace(src, target)
+        else:
+            tmp = _copy_private(src, cache)
+            try:
+                os.replace(tmp, target)
+            except OSError:  # another process made it first: checked below
+                shutil.rmtree(tmp, ignore_errors=True)
+        check_private(target)
+        if file_hashes(target) == expected:
+            return str(target)
+        _warn(f"the cached copy {target} differs from the FMU's code; running from the FMU's own files")
+    except UnsafeFolder as exc:
+        _warn(f"code cache not used: {exc}; running from the FMU's own files")
+    except OSError as exc:
+        _warn(f"code cache {cache} not writable ({exc}); running from the FMU's own files")
+    return str(src)
+
+
+def _replace(src: Path, target: Path) -> None:
+    """Swap target for a fresh copy of src: the old copy is renamed aside, then removed."""
+    tmp = _copy_private(src, target.parent)
+    aside = Path(tempfile.mkdtemp(prefix=f".{target.name}.old.", dir=target.parent))
+    try:
+        os.replace(target, aside / target.name)
+    except OSError:  # another process moved it: its fresh copy is checked by the caller
+        pass
+    try:
         os.replace(tmp, target)
-        return str(target)
     except OSError:
-        if tmp is not None:
-            shutil.rmtree(tmp, ignore_errors=True)
-        return str(target) if target.is_dir() else str(src)  # another process may have won the race
+        shutil.rmtree(tmp, ignore_errors=True)
+    shutil.rmtree(aside, ignore_errors=True)
+
+
+def _warn(message: str) -> None:
+    print(f"slosh FMU: {message}", file=sys.stderr, flush=True)
 
 
 def quiet_exit_when_embedded() -> None:

@@ -14,6 +14,7 @@ from xml.dom import minidom
 from xml.etree import ElementTree as ET
 
 from fmus.bundle import prepare
+from fmus.strict import add_strict_layer, strict_library
 from scene.model import FMI_VERSIONS
 
 HERE = Path(__file__).parent
@@ -92,23 +93,29 @@ def build_fmus(out_dir, names=tuple(MODELS), fmi: int = 2) -> dict:
 
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    paths = {}
-    for name in names:
-        if name not in MODELS:
-            raise ValueError(f"unknown FMU {name!r}; available: {', '.join(MODELS)}")
-        with tempfile.TemporaryDirectory(prefix="slosh_fmu_") as tmp:
-            entry, project_files, package = prepare(*MODELS[name], name, tmp, fmi)
-            options = ({"canGetAndSetFMUstate": True, "canSerializeFMUstate": True} if fmi == 2 else
-                       {"canGetAndSetFMUState": True, "canSerializeFMUState": True,
-                        "canHandleVariableCommunicationStepSize": True})
-            try:
-                fmu = Path(FmuBuilder.build_FMU(entry, dest=out, project_files=project_files, **options))
-            finally:  # the builder imported the FMU class here: forget it, a host loads its own copy
-                _forget(tmp, (entry.stem, package))
-        if fmi == 2:
-            _rewrite_description(fmu)
-        paths[name] = fmu
-    return paths
+    with tempfile.TemporaryDirectory(prefix="slosh_strict_") as tmp:
+        strict = strict_library(fmi, tmp)
+        return {name: _build_one(name, out, fmi, FmuBuilder, strict) for name in names}
+
+
+def _build_one(name, out, fmi, FmuBuilder, strict):
+    """One FMU (build_fmus), with the strict layer `strict` where it is given."""
+    if name not in MODELS:
+        raise ValueError(f"unknown FMU {name!r}; available: {', '.join(MODELS)}")
+    with tempfile.TemporaryDirectory(prefix="slosh_fmu_") as tmp:
+        entry, project_files, package = prepare(*MODELS[name], name, tmp, fmi)
+        options = ({"canGetAndSetFMUstate": True, "canSerializeFMUstate": True} if fmi == 2 else
+                   {"canGetAndSetFMUState": True, "canSerializeFMUState": True,
+                    "canHandleVariableCommunicationStepSize": True})
+        try:
+            fmu = Path(FmuBuilder.build_FMU(entry, dest=out, project_files=project_files, **options))
+        finally:  # the builder imported the FMU class here: forget it, a host loads its own copy
+            _forget(tmp, (entry.stem, package))
+    if fmi == 2:
+        _rewrite_description(fmu)
+    if strict is not None:
+        add_strict_layer(fmu, fmi, strict)
+    return fmu
 
 
 def _forget(folder, modules) -> None:

@@ -13,16 +13,20 @@ go through it (`from motion.ramp import ramp` -> `from _slosh_<hash>.motion.ramp
 import ramp`). Two FMUs, or an FMU and an installed slosh, therefore never
 share a module in one process: each runs exactly the code it was built with.
 The bundle's __init__ runs fmus.boot: a clear error for a missing package,
-and a stable folder for numba's cache. The third-party packages are listed
+and a stable, private folder for numba's cache, checked at every start
+against the bundle's manifest of file hashes (`_manifest.json`). The third-party packages are listed
 with the version ranges slosh itself requires in resources/requirements.txt
 (the file `pythonfmu deploy` installs from)."""
 
 import ast
 import hashlib
+import json
 import re
 import sys
 from importlib import metadata
 from pathlib import Path
+
+from fmus.boot import MANIFEST, file_hashes
 
 ROOT = Path(__file__).resolve().parent.parent
 PROJECT = ("motion", "modal_core", "sph_core", "scene", "fmus")  # packages an FMU may carry
@@ -187,6 +191,7 @@ def prepare(module: str, model: str, fmu: str, out_dir, fmi: int = 2) -> tuple:
         dest.write_bytes(path.read_bytes())
     (pkg / "_boot.py").write_text(BOOT.read_text())
     (pkg / "__init__.py").write_text(INIT.format(fmu=fmu, digest=package, requirements=reqs))
+    (pkg / MANIFEST).write_text(json.dumps(file_hashes(pkg), indent=0, sort_keys=True))
     req_file = out / "requirements.txt"
     req_file.write_text("".join(f"{r}\n" for r in reqs.values()))
     entry = out / f"{module}_fmi{fmi}_{package.removeprefix('_slosh_')}.py"

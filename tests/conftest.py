@@ -18,6 +18,14 @@ def fmus(tmp_path_factory):
     return build_fmus(tmp_path_factory.mktemp("fmus"))
 
 
+@pytest.fixture(scope="session")
+def fmus3(tmp_path_factory):
+    """The FMI 3.0 FMUs, built once per test session."""
+    from fmus.build import build_fmus
+
+    return build_fmus(tmp_path_factory.mktemp("fmus3"), fmi=3)
+
+
 @pytest.fixture(autouse=True)
 def _numba_threads_restored():
     """Benchmark pieces set numba's thread count (1 or 2) for their timings;

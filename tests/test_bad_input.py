@@ -91,8 +91,9 @@ def _solver_state_equal(sl, blob) -> bool:
     import numpy as np
 
     from fmus.archive import unpack
+    from fmus.strict import model_state
 
-    a, b = unpack(sl.save_state())["solver"], unpack(blob)["solver"]
+    a, b = (unpack(model_state(x))["solver"] for x in (sl.save_state(), blob))
     return a.keys() == b.keys() and all(np.array_equal(a[k], b[k]) for k in a)
 
 

@@ -15,13 +15,6 @@ from scene import load_scene
 pytestmark = pytest.mark.integration
 
 
-@pytest.fixture(scope="module")
-def fmus3(tmp_path_factory):
-    from fmus.build import build_fmus
-
-    return build_fmus(tmp_path_factory.mktemp("fmus3"), fmi=3)
-
-
 def test_fmpy_validates_the_fmi3_fmus_and_reads_the_profile_array(fmus3):
     from fmpy import read_model_description, simulate_fmu
     from fmpy.validation import validate_fmu

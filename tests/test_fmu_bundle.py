@@ -8,11 +8,13 @@ linked into one folder, run in isolated mode."""
 import ast
 import json
 import os
+import stat
 import subprocess
 import sys
 import zipfile
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from fmus.build import MODELS
@@ -157,3 +159,53 @@ def test_an_fmu_is_instantiated_many_times_in_one_process(fmus):
     r = subprocess.run([sys.executable, "-c", MANY, str(fmus["TankMotion"])], capture_output=True, text=True,
                        timeout=300)
     assert r.returncode == 0 and r.stdout.strip() == "12 instances", r.stderr[-1500:]
+
+
+STEP = """
+import sys
+from fmus.slave import Slave
+slave = Slave(sys.argv[1], "motion")
+slave.initialize(0.0, 2.0, {"sway_amplitude": 0.01, "sway_omega": 5.0, "ramp_duration": 0.0})
+slave.step(0.0, 1.0)
+print(slave.get(["sway"])[0])
+slave.close()
+"""
+
+
+def _load_tank_motion(fmu, code_dir):
+    r = subprocess.run([sys.executable, "-c", STEP, str(fmu)], capture_output=True, text=True, timeout=300,
+                       env={**os.environ, "SLOSH_FMU_CODE_DIR": str(code_dir)})
+    assert r.returncode == 0, r.stderr[-2000:]
+    assert float(r.stdout.split()[-1]) == pytest.approx(0.01 * np.sin(5.0), rel=1e-12)
+    return r.stderr
+
+
+@pytest.mark.integration
+def test_a_line_planted_in_the_code_cache_does_not_run(fmus, tmp_path):
+    """fmus.boot.settle checks the cached copy against the bundle's manifest of
+    file hashes: a line added to a cached model file (which ran, before the
+    check) is found, the copy replaced, and the FMU runs what it carries. The
+    cache folders are created private to the user (mode 0o700)."""
+    code = tmp_path / "code"
+    assert "slosh FMU" not in _load_tank_motion(fmus["TankMotion"], code)
+    bundle = next(code.glob("_slosh_*"))
+    assert stat.S_IMODE(code.stat().st_mode) == 0o700 and stat.S_IMODE(bundle.stat().st_mode) == 0o700
+    model = bundle / "fmus" / "tank_motion.py"
+    marker = tmp_path / "planted"
+    clean = model.read_text()
+    model.write_text(clean + f"\nopen({str(marker)!r}, 'w').write('ran')\n")
+    err = _load_tank_motion(fmus["TankMotion"], code)
+    assert not marker.exists()
+    assert f"the cached copy {bundle} differs from the FMU's code; replaced" in err
+    assert model.read_text() == clean
+    assert "slosh FMU" not in _load_tank_motion(fmus["TankMotion"], code)  # the replaced copy is used
+
+
+@pytest.mark.integration
+def test_a_code_cache_that_others_can_write_is_not_used(fmus, tmp_path):
+    code = tmp_path / "shared"
+    code.mkdir()
+    os.chmod(code, 0o777)
+    err = _load_tank_motion(fmus["TankMotion"], code)
+    assert f"code cache not used: {code} is writable by group or others (mode 777)" in err
+    assert not list(code.iterdir())  # nothing written there: the FMU ran from its unpacked files

@@ -1,0 +1,284 @@
+/* What the FMI 2.0 and 3.0 calling-rule layers share (fmi2_strict.c,
+ * fmi3_strict.c): the phases of an instance, the variable table read from
+ * resources/slosh_variables.txt, the path of pythonfmu's library beside this
+ * one, and the header that FMU states carry. */
+
+#define _GNU_SOURCE /* dladdr */
+#include <dlfcn.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define TIME_RTOL 1e-9 /* currentCommunicationPoint must be the FMU's time within 1e-9 max(|t|, 1 s) */
+
+enum Phase { INSTANTIATED, INITIALIZATION, STEPPING, TERMINATED };
+static const char *PHASE_NAME[] = {"instantiated", "initialization mode", "step mode", "terminated"};
+
+/* causality: p(arameter), c(alculatedParameter), i(nput), o(utput), l(ocal), x (independent);
+ * variability: f(ixed), t(unable), c(onstant), d(iscrete), c(ontinuous) */
+typedef struct { unsigned vr; char type[16]; char causality, variability; char name[96]; } Variable;
+typedef struct { Variable *v; size_t n; } Variables;
+
+static char load_error[4608];
+
+/* <this library>.so -> <this library>.pythonfmu.so, loaded; NULL (load_error says why) if it cannot be. */
+static void *load_pythonfmu(void *anchor) {
+    Dl_info info;
+    if (!dladdr(anchor, &info) || !info.dli_fname) {
+        snprintf(load_error, sizeof load_error, "cannot locate this library");
+        return NULL;
+    }
+    char path[4096];
+    size_t n = strlen(info.dli_fname);
+    if (n < 3 || n + 16 > sizeof path || strcmp(info.dli_fname + n - 3, ".so") != 0) {
+        snprintf(load_error, sizeof load_error, "unexpected library name %s", info.dli_fname);
+        return NULL;
+    }
+    memcpy(path, info.dli_fname, n - 3);
+    strcpy(path + n - 3, ".pythonfmu.so");
+    void *lib = dlopen(path, RTLD_NOW | RTLD_LOCAL);
+    if (!lib) snprintf(load_error, sizeof load_error, "cannot load %s: %s", path, dlerror());
+    return lib;
+}
+
+/* The variables from <resources>/slosh_variables.txt, one a line: "<vr> <type> <causality> <variability> <name>";
+ * resources: a path or a file: URI (percent-encoded). 0 if the file cannot be read. */
+static int read_variables(Variables *out, const char *resources) {
+    char path[4096];
+    const char *p = resources;
+    if (strncmp(p, "file://", 7) == 0) p += 7;
+    if (strncmp(p, "localhost/", 10) == 0) p += 9;
+    size_t k = 0;
+    for (; *p && k + 1 < sizeof path; p++) {
+        if (*p == '%' && p[1] && p[2]) {
+            char hex[3] = {p[1], p[2], 0};
+            path[k++] = (char)strtol(hex, NULL, 16);
+            p += 2;
+        } else {
+            path[k++] = *p;
+        }
+    }
+    path[k] = 0;
+    if (k && path[k - 1] != '/') strncat(path, "/", sizeof path - strlen(path) - 1);
+    strncat(path, "slosh_variables.txt", sizeof path - strlen(path) - 1);
+    FILE *f = fopen(path, "r");
+    if (!f) return 0;
+    size_t cap = 64;
+    out->v = malloc(cap * sizeof *out->v);
+    out->n = 0;
+    Variable v;
+    char causality[32], variability[32];
+    while (out->v && fscanf(f, "%u %15s %31s %31s %95s", &v.vr, v.type, causality, variability, v.name) == 5) {
+        v.causality = strcmp(causality, "independent") == 0 ? 'x' : causality[0];
+        v.variability = variability[0];
+        if (out->n == cap) out->v = realloc(out->v, (cap *= 2) * sizeof *out->v);
+        out->v[out->n++] = v;
+    }
+    fclose(f);
+    return out->n > 0;
+}
+
+static const Variable *find_variable(const Variables *vars, const char *type, unsigned vr) {
+    for (size_t i = 0; i < vars->n; i++)
+        if (vars->v[i].vr == vr && strcmp(vars->v[i].type, type) == 0) return &vars->v[i];
+    return NULL;
+}
+
+typedef struct { const char *enter, *exit, *terminate; } Names; /* the standard's function names */
+
+/* The rules of a get or set of one variable in a phase (FMI 2.0.4 4.2.4, FMI 3.0 5.2.2); NULL if allowed,
+ * else the reason, written into why. */
+static const char *variable_rule(const Variables *vars, const char *type, unsigned vr, int set, enum Phase phase,
+                                 const Names *names, char *why, size_t size) {
+    if (!set && phase == INSTANTIATED) {
+        snprintf(why, size, "not allowed before %s", names->enter);
+        return why;
+    }
+    if (set && phase == TERMINATED) {
+        snprintf(why, size, "not allowed after %s", names->terminate);
+        return why;
+    }
+    const Variable *v = find_variable(vars, type, vr);
+    if (!v) {
+        snprintf(why, size, "unknown value reference %u (no %s variable has it)", vr, type);
+        return why;
+    }
+    if (!set) return NULL;
+    if (v->causality != 'p' && v->causality != 'i') {
+        snprintf(why, size, "variable %s (value reference %u) is not an input or a parameter and cannot be set",
+                 v->name, vr);
+        return why;
+    }
+    if (v->causality == 'p' && v->variability == 'f' && phase == STEPPING) {
+        snprintf(why, size, "variable %s (value reference %u) is a fixed parameter; it can be set only before "
+                 "%s, not in step mode", v->name, vr, names->exit);
+        return why;
+    }
+    return NULL;
+}
+
+/* Serialized FMU states: MAGIC, the time (double), the phase (int), then the model's bytes (fmus.strict.model_state). */
+static const char MAGIC[8] = {'s', 'l', 'o', 's', 'h', 's', 't', '1'};
+#define HEADER (sizeof MAGIC + sizeof(double) + sizeof(int))
+
+static void write_header(unsigned char *bytes, double time, enum Phase phase) {
+    int p = phase;
+    memcpy(bytes, MAGIC, sizeof MAGIC);
+    memcpy(bytes + sizeof MAGIC, &time, sizeof time);
+    memcpy(bytes + sizeof MAGIC + sizeof time, &p, sizeof p);
+}
+
+static int read_header(const unsigned char *bytes, size_t size, double *time, enum Phase *phase) {
+    int p;
+    if (size < HEADER || memcmp(bytes, MAGIC, sizeof MAGIC) != 0) return 0;
+    memcpy(time, bytes + sizeof MAGIC, sizeof *time);
+    memcpy(&p, bytes + sizeof MAGIC + sizeof *time, sizeof p);
+    *phase = (enum Phase)p;
+    return 1;
+}
+
+/* The message as its own format ('%' doubled), for loggers that take a format (FMI 2.0). */
+static void as_format(char *out, size_t size, const char *msg) {
+    size_t k = 0;
+    for (const char *p = msg; *p && k + 2 < size; p++) {
+        if (*p == '%') out[k++] = '%';
+        out[k++] = *p;
+    }
+    out[k] = 0;
+}
+
+static void echo(const char *instance, const char *msg) {
+    const char *e = getenv("SLOSH_FMU_ECHO");
+    if (!e || strcmp(e, "0") != 0) fprintf(stderr, "'%s': error: %s\n", instance, msg);
+}
+
+/* The FMU-state functions of both versions (fmi2GetFMUstate ... fmi3DeserializeFMUState): a state is the
+ * model's state (in R) with the layer's time and phase beside it. P: fmi2 or fmi3; I: the instance type;
+ * S: FMUstate or FMUState; D: DeSerialize or Deserialize (the standards' spellings). The including file defines
+ * Instance, R and log_error. */
+#define STATE_FUNCTIONS(P, I, S, D)                                                                         \
+    typedef struct { P##S real; double time; enum Phase phase; } State;                                     \
+    P##Status P##Get##S(I c, P##S *state) {                                                                 \
+        Instance *s = c;                                                                                    \
+        State *w = *state ? (State *)*state : calloc(1, sizeof *w);                                         \
+        if (!w) return P##Error;                                                                            \
+        P##Status st = R.Get##S(s->real, &w->real);                                                         \
+        if (st > P##Warning) {                                                                              \
+            if (!*state) free(w);                                                                           \
+            return st;                                                                                      \
+        }                                                                                                   \
+        w->time = s->time;                                                                                  \
+        w->phase = s->phase;                                                                                \
+        *state = w;                                                                                         \
+        return st;                                                                                          \
+    }                                                                                                       \
+    P##Status P##Set##S(I c, P##S state) {                                                                  \
+        Instance *s = c;                                                                                    \
+        State *w = state;                                                                                   \
+        P##Status st = R.Set##S(s->real, w->real);                                                          \
+        if (st <= P##Warning) {                                                                             \
+            s->time = w->time;                                                                              \
+            s->phase = w->phase;                                                                            \
+        }                                                                                                   \
+        return st;                                                                                          \
+    }                                                                                                       \
+    P##Status P##Free##S(I c, P##S *state) {                                                                \
+        State *w = *state;                                                                                  \
+        if (!w) return P##OK;                                                                               \
+        P##Status st = R.Free##S(((Instance *)c)->real, &w->real);                                          \
+        free(w);                                                                                            \
+        *state = NULL;                                                                                      \
+        return st;                                                                                          \
+    }                                                                                                       \
+    P##Status P##Serialized##S##Size(I c, P##S state, size_t *size) {                                       \
+        P##Status st = R.Serialized##S##Size(((Instance *)c)->real, ((State *)state)->real, size);          \
+        *size += HEADER;                                                                                    \
+        return st;                                                                                          \
+    }                                                                                                       \
+    P##Status P##Serialize##S(I c, P##S state, P##Byte bytes[], size_t size) {                              \
+        State *w = state;                                                                                   \
+        if (size < HEADER) return P##Error;                                                                 \
+        write_header((unsigned char *)bytes, w->time, w->phase);                                            \
+        return R.Serialize##S(((Instance *)c)->real, w->real, bytes + HEADER, size - HEADER);               \
+    }                                                                                                       \
+    P##Status P##D##S(I c, const P##Byte bytes[], size_t size, P##S *state) {                               \
+        Instance *s = c;                                                                                    \
+        State *w = calloc(1, sizeof *w);                                                                    \
+        if (!w) return P##Error;                                                                            \
+        if (!read_header((const unsigned char *)bytes, size, &w->time, &w->phase)) {                        \
+            free(w);                                                                                        \
+            log_error(s, #P #D #S ": not a state serialized by this FMU (%zu bytes)", size);                \
+            return P##Error;                                                                                \
+        }                                                                                                   \
+        P##Status st = R.D##S(s->real, bytes + HEADER, size - HEADER, &w->real);                            \
+        if (st > P##Warning) {                                                                              \
+            free(w);                                                                                        \
+            return st;                                                                                      \
+        }                                                                                                   \
+        *state = w;                                                                                         \
+        return st;                                                                                          \
+    }
+
+/* The phase and variable checks of an instance, each refusal logged (log_error of the including file). */
+#define RULE_HELPERS(VR)                                                                                    \
+    static int in_phase(Instance *s, const char *fn, enum Phase want) {                                     \
+        if (s->phase == want) return 1;                                                                     \
+        log_error(s, "%s: not allowed in %s (only in %s)", fn, PHASE_NAME[s->phase], PHASE_NAME[want]);    \
+        return 0;                                                                                           \
+    }                                                                                                       \
+    static int refs_allowed(Instance *s, const char *fn, const char *type, const VR vr[], size_t nvr,      \
+                            int set) {                                                                      \
+        char why[512];                                                                                      \
+        for (size_t i = 0; i < nvr; i++) {                                                                  \
+            const char *rule = variable_rule(&s->vars, type, vr[i], set, s->phase, &NAMES, why, sizeof why); \
+            if (rule) {                                                                                     \
+                log_error(s, "%s: %s", fn, rule);                                                           \
+                return 0;                                                                                   \
+            }                                                                                               \
+        }                                                                                                   \
+        return 1;                                                                                           \
+    }                                                                                                       \
+    static int step_allowed(Instance *s, const char *fn, double t, double h) {                              \
+        if (!in_phase(s, fn, STEPPING)) return 0;                                                           \
+        if (!(h > 0.0)) {                                                                                   \
+            log_error(s, "%s: communication step size must be > 0 but was %.17g", fn, h);                 \
+            return 0;                                                                                       \
+        }                                                                                                   \
+        if (!(fabs(t - s->time) <= TIME_RTOL * fmax(1.0, fabs(s->time)))) {                                 \
+            log_error(s, "%s: expected currentCommunicationPoint = %.17g (the FMU's time) but was %.17g",  \
+                      fn, s->time, t);                                                                      \
+            return 0;                                                                                       \
+        }                                                                                                   \
+        return 1;                                                                                           \
+    }
+
+/* fmiXExitInitializationMode, fmiXTerminate and fmiXReset of both versions: the phase changes they make. */
+#define TRANSITIONS(P, I)                                                                                   \
+    P##Status P##ExitInitializationMode(I c) {                                                              \
+        Instance *s = c;                                                                                    \
+        if (!in_phase(s, #P "ExitInitializationMode", INITIALIZATION)) return P##Error;                    \
+        P##Status st = R.ExitInitializationMode(s->real);                                                   \
+        if (st <= P##Warning) {                                                                             \
+            s->phase = STEPPING;                                                                            \
+            s->time = s->start;                                                                             \
+        }                                                                                                   \
+        return st;                                                                                          \
+    }                                                                                                       \
+    P##Status P##Terminate(I c) {                                                                           \
+        Instance *s = c;                                                                                    \
+        if (!in_phase(s, #P "Terminate", STEPPING)) return P##Error;                                        \
+        P##Status st = R.Terminate(s->real);                                                                \
+        if (st <= P##Warning) s->phase = TERMINATED;                                                        \
+        return st;                                                                                          \
+    }                                                                                                       \
+    P##Status P##Reset(I c) {                                                                               \
+        Instance *s = c;                                                                                    \
+        P##Status st = R.Reset(s->real);                                                                    \
+        if (st <= P##Warning) {                                                                             \
+            s->phase = INSTANTIATED;                                                                        \
+            s->time = s->start = 0.0;                                                                       \
+        }                                                                                                   \
+        return st;                                                                                          \
+    }
