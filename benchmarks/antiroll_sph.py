@@ -29,7 +29,7 @@ def main():
     ap.add_argument("--t-end", type=float, default=120.0)
     args = ap.parse_args()
     from fmus.build import build_fmus
-    from fmus.master import cosimulate
+    from cosim.master import cosimulate
     from scene import load_scene
 
     rows = []

@@ -3,7 +3,7 @@
     bare_host.py SITE run JOB.json OUT.csv   TankMotion -> one solver FMU
     bare_host.py SITE simulate FMU STOP      fmpy.simulate_fmu with its default logger
 
-`run` couples the FMUs the way fmus.master does with Gauss-Seidel: at t = 0
+`run` couples the FMUs the way cosim.master does with Gauss-Seidel: at t = 0
 the solver gets the motion's outputs (its inputs, by name); then per communication step the
 motion steps, the solver gets its new outputs and steps; each row (time,
 motion outputs, solver outputs) is written as the master writes it (repr).

@@ -18,7 +18,7 @@ from bare_env import bare_python, make_site  # noqa: E402
 from common import write_results  # noqa: E402
 
 from fmus.build import build_fmus  # noqa: E402
-from fmus.master import SOLVER_FMUS  # noqa: E402
+from cosim.master import SOLVER_FMUS  # noqa: E402
 from fmus.parameters import motion_values  # noqa: E402
 from scene import load_scene  # noqa: E402
 

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 
 from common import write_results
-from fmus.rao import parse_range, sweep
+from studies.rao import parse_range, sweep
 from modal_core import ModalConfig, ModalSolver
 from scene import load_scene
 

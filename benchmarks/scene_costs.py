@@ -56,7 +56,7 @@ def interleaved(variants: dict, repeats: int) -> dict:
 
 def fmu_snapshots(tmp, interval, t_end):
     from fmus.build import build_fmus
-    from fmus.master import cosimulate
+    from cosim.master import cosimulate
 
     paths = getattr(fmu_snapshots, "paths", None) or build_fmus(Path(tmp) / "fmus", ["TankMotion", "SPHSloshing"])
     fmu_snapshots.paths = paths
@@ -89,7 +89,7 @@ print(json.dumps({"seconds": time.perf_counter() - t0}))
 FIRST_FMU_STEP = """
 import json, sys, time
 from fmus.parameters import sph_values
-from fmus.slave import Slave
+from cosim.slave import Slave
 from scene import load_scene
 t0 = time.perf_counter()
 sl = Slave(sys.argv[1] if len(sys.argv) > 1 else %r, 'sph')
@@ -100,7 +100,7 @@ print(json.dumps({"seconds": time.perf_counter() - t0}))
 MODAL_ONLY = """
 import json, sys, tempfile
 from fmus.build import build_fmus
-from fmus.master import cosimulate
+from cosim.master import cosimulate
 from scene import load_scene
 tmp = tempfile.mkdtemp()
 paths = build_fmus(tmp, ['TankMotion', 'ModalSloshing'])

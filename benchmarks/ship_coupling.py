@@ -1,6 +1,6 @@
 """The ship-tank exchange's stability map (issue 12, item 3): the antiroll
 tank on ships of liquid-to-ship inertia ratio I_l/I, co-simulated through
-the FMUs (fmus.master) at several communication steps, with the liquid's
+the FMUs (cosim.master) at several communication steps, with the liquid's
 inertia on the ship side (ship.coupling = "split", the default) or all of it
 in the exchanged moment ("whole"), under Gauss-Seidel and Jacobi.
 
@@ -52,7 +52,7 @@ def scene_for(ratio, comm_step, split, coupling, solver="modal", inputs="linear"
 
 
 def run(scene, fmus):
-    from fmus.master import cosimulate
+    from cosim.master import cosimulate
 
     t0 = time.perf_counter()
     res = cosimulate(scene, fmus, progress=_Quiet(), notify=lambda line: None)

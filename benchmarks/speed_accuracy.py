@@ -76,7 +76,7 @@ def sph_series(resolution, t_end):
 
 
 def cosim_series(solver, comm, t_end, fmus, extra=()):
-    from fmus.master import cosimulate
+    from cosim.master import cosimulate
 
     scene = load_scene("lr1", BASE + [f"run.solvers=['{solver}']", f"run.t_end={t_end}", f"run.comm_step={comm}",
                                       "run.checkpoint_interval=0", *extra])

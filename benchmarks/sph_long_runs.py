@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from fmus.archive import pack, unpack, write_atomic
-from fmus.rao import PROBES, _sph_config, chains, modal_start_points, parse_range
+from studies.rao import PROBES, _sph_config, chains, modal_start_points, parse_range
 from scene import load_scene
 from sph_core.sweep import SPHPeriods
 

@@ -18,7 +18,7 @@ from common import write_results
 from motion import Motion
 from scene import load_scene
 from scene.solvers import sph_config
-from slosh.stability import _HUGE, _ROLL30, _period
+from studies.stability import _HUGE, _ROLL30, _period
 from sph_core import SPHSolver
 
 

@@ -1,6 +1,6 @@
 """Periods to a steady state of one SPH sweep point, by where it starts (issue
 13, item 3): lr1 at omega/omega_r = 0.9, 1.02 and 1.1, with the sweep's own
-steady test (fmus.steady, the SPH's fitted limit; window 5, tol 5e-3, at most 300 periods),
+steady test (studies.steady, the SPH's fitted limit; window 5, tol 5e-3, at most 300 periods),
 from each start `slosh rao --solver sph --start` offers:
 
 - rest: the settled layer and the scene's ramp (--direction none);
@@ -24,7 +24,7 @@ import time
 import numpy as np
 
 from common import write_results
-from fmus.rao import PointSpec, _sph_config, compute_point
+from studies.rao import PointSpec, _sph_config, compute_point
 from scene import load_scene
 
 STEP = 0.02  # the sweep's frequency step (0.8:1.3:0.02): the previous point of an up sweep

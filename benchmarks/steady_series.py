@@ -4,8 +4,8 @@
 
 For each long run (one JSON a point in --runs): the per-period crests from the
 period's mean level at x/L = 0.95, 0.99, 1 and the trough at x/L = 1, as the
-sweep sees them (fmus.rao._observations); the period at which the sweep's
-test (fmus.steady) ends the point for each --tol, its values and intervals
+sweep sees them (studies.rao._observations); the period at which the sweep's
+test (studies.steady) ends the point for each --tol, its values and intervals
 then, and whether those intervals hold the mean of the run's last 100
 periods; the transient and noise the fit finds (a, tau, sigma, phi).
 Synthetic: x_k = mu + a exp(-k/tau) + AR(1)(sigma, phi), those measured
@@ -21,8 +21,8 @@ from pathlib import Path
 import numpy as np
 
 from common import write_results
-from fmus import steady
-from fmus.rao import _observations, _stochastic_ended
+from studies import steady
+from studies.rao import _observations, _stochastic_ended
 
 NAMES = ("eta_095_max", "eta_099_max", "eta_100_max", "eta_100_min")
 

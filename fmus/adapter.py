@@ -13,7 +13,7 @@ fmi2OK or fmi2Fatal there, and libcosim aborts its process on fmi2Fatal
 (measured). pythonfmu forwards log messages only to a host that turned
 logging on, so every error is also written as one line on stderr (the
 host's), unless the host collects the log itself and says so by setting
-SLOSH_FMU_ECHO=0 (fmus.slave does)."""
+SLOSH_FMU_ECHO=0 (cosim.slave does)."""
 
 import math
 import os

@@ -1,6 +1,6 @@
 """Serialization without pickle of nested dicts holding numpy arrays and
 JSON values: the FMU states (fmus.adapter), the master's checkpoints and
-the sweep states (fmus.rao) use this one format."""
+the sweep states (studies.rao) use this one format."""
 
 import io
 import json

@@ -30,7 +30,7 @@ from fmus.boot import MANIFEST, file_hashes
 
 ROOT = Path(__file__).resolve().parent.parent
 PROJECT = ("motion", "modal_core", "sph_core", "scene", "fmus")  # packages an FMU may carry
-HOST_ONLY = ("slosh",)  # the CLI: never inside an FMU
+HOST_ONLY = ("slosh", "cosim", "studies")  # the API and CLI, the hosts, the studies: never inside an FMU
 PROVIDED = ("pythonfmu", "pythonfmu3")  # each builder puts its own package into the FMU
 BOOT = Path(__file__).with_name("boot.py")
 
@@ -114,7 +114,7 @@ def closure(*roots: Path):
         for node, top, module in _imports(path):
             if top in HOST_ONLY:
                 raise BundleError(f"{_where(path, node)}: imports {module}, "
-                                  f"which an FMU may not carry (the command line)")
+                                  f"which an FMU may not carry (the host side: API, CLI, co-simulation, studies)")
             if top not in PROJECT:
                 if top not in sys.stdlib_module_names and top not in PROVIDED and top != "__future__":
                     third_party.add(top)

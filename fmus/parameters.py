@@ -134,7 +134,7 @@ def modal_values(scene: Scene) -> dict:
 
 def sph_values(scene: Scene, snapshot_dir="", sound_speed=None) -> dict:
     """SPHSloshing's parameter values; sound_speed [m/s]: the c0 the master
-    chose (fmus.ship_loop.sound_speed), else the scene's sph.sound_speed
+    chose (cosim.ship_loop.sound_speed), else the scene's sph.sound_speed
     (0: the FMU's own 10 sqrt(gravity_bound h))."""
     sp = scene.sph
     c0 = sp.sound_speed if sound_speed is None else sound_speed

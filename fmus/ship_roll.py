@@ -8,7 +8,7 @@ last two, by input_mode: adapter.input_values) and I_l the parameter
 `liquid_inertia` (the frozen liquid's inertia moved to the ship side: then
 tank_moment takes the solvers' `ship_moment`; with 0 their whole `moment`).
 Outputs the nine kinematics of DESIGN section 2 (sway and heave zero), so
-that it replaces TankMotion where the roll is computed (fmus.master
+that it replaces TankMotion where the roll is computed (cosim.master
 connects roll, roll_rate and roll_acc)."""
 
 import math

@@ -1,7 +1,7 @@
 """Frequency sweeps (response amplitude operators) of the modal system: one
 frequency at a time, a whole forcing period per call, with the exact forcing
 at the RK4 stages. The sweep itself (continuation, steady state, scheduling)
-is fmus/rao.py; with continuation every frequency starts from the final
+is studies/rao.py; with continuation every frequency starts from the final
 state of the previous one, so that both branches of the bifurcation appear."""
 
 

@@ -54,7 +54,7 @@ class MotionSpec:
     table: Optional[str] = None
 
 
-SHIP_COUPLINGS = ("split", "whole")  # how the liquid's inertia crosses the ship-tank exchange (fmus/master.py)
+SHIP_COUPLINGS = ("split", "whole")  # how the liquid's inertia crosses the ship-tank exchange (cosim/master.py)
 
 
 @dataclass(frozen=True)
@@ -79,9 +79,9 @@ class RunSpec:
     t_end: float
     comm_step: float = 0.01
     solvers: tuple = ("modal",)
-    coupling: str = "gauss-seidel"    # or "jacobi" (fmus/master.py)
+    coupling: str = "gauss-seidel"    # or "jacobi" (cosim/master.py)
     checkpoint_interval: float = 10.0  # [s] of simulated time between checkpoints; 0: only when interrupted
-    on_invalid: str = "stop"          # or "mask", "continue" (fmus/master.py)
+    on_invalid: str = "stop"          # or "mask", "continue" (cosim/master.py)
     fmi: int = 2                      # FMI version of the FMUs a run builds: 2 or 3 (fmus/build.py)
     inputs: str = "linear"            # "linear" (second order) or "hold" (fmus.adapter.input_values)
 

@@ -24,9 +24,9 @@ def modal_exit(scene: Scene):
     dry bed, ModalSolver.validity, read at every run.comm_step, the inputs
     linear over the step), or None if it stays in range. Costs 0.01-0.5 s
     for the built-in scenes. A ship's roll is computed, not
-    prescribed: fmus.ship_loop.modal_exit runs the coupled loop instead."""
+    prescribed: cosim.ship_loop.modal_exit runs the coupled loop instead."""
     if scene.ship is not None:
-        raise ValueError("a scene with [ship] leaves the modal range by its coupled roll: fmus.ship_loop.modal_exit")
+        raise ValueError("a scene with [ship] leaves the modal range by its coupled roll: cosim.ship_loop.modal_exit")
     return _modal_exit(modal_only(scene))
 
 

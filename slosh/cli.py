@@ -63,7 +63,7 @@ def _scene(args):
         for w in modal_warnings(scene):
             print(f"slosh: warning: {w}", file=sys.stderr)
     if "sph" in scene.run.solvers and getattr(args, "solver", None) is None:
-        from fmus.ship_loop import sound_speed
+        from cosim.ship_loop import sound_speed
 
         note("SPH sound speed c0 = %.4g m/s, %s" % sound_speed(scene))
     return scene
@@ -135,8 +135,8 @@ RUN_FILES = ("signals.csv", "comparison.json", "probes.png", "motion.png", "load
 
 
 def cmd_run(args):
-    from fmus.master import CHECKPOINT
-    from fmus.pipeline import run_scene
+    from cosim.master import CHECKPOINT
+    from cosim.pipeline import run_scene
 
     scene = _scene(args)
     out = _out(args, RUN_FILES, outdir.default(scene.name), interrupted=CHECKPOINT)
@@ -168,9 +168,9 @@ def exit_status(result, interrupted: bool) -> int:
 
 
 def cmd_rao(args):
-    from fmus.rao import SweepInterrupted, check_settings, parse_range, start_of, sweep
+    from studies.rao import SweepInterrupted, check_settings, parse_range, start_of, sweep
 
-    from fmus.rao import default_tol
+    from studies.rao import default_tol
 
     tol = default_tol(args.solver) if args.tol is None else args.tol
     check_settings(args.periods, args.window, tol, args.workers)  # sweep() checks them again, as a library
@@ -203,7 +203,7 @@ def cmd_rao(args):
 
 
 def cmd_rao_merge(args):
-    from fmus.rao import merge
+    from studies.rao import merge
 
     rows = merge(args.out, args.folders)
     print(f"{len(rows)} points in {Path(args.out) / 'rao.csv'} (from {', '.join(args.folders)}); "
@@ -220,8 +220,8 @@ def cmd_osp(args):
     import csv
 
     from fmus.build import build_fmus
-    from fmus.master import instances
-    from fmus.osp import system_structure
+    from cosim.master import instances
+    from cosim.osp import system_structure
     from fmus.parameters import PROBE_OUTPUTS
 
     scene = _scene(args)
@@ -231,7 +231,7 @@ def cmd_osp(args):
     xml.write_text(system_structure(scene))
     print(f"wrote {xml} and {out / 'fmus'}")
     if args.run:
-        from fmus.libcosim_host import run_osp
+        from cosim.libcosim_host import run_osp
 
         steps = int(round(scene.run.t_end / scene.run.comm_step))
         t0 = time.perf_counter()
@@ -250,8 +250,8 @@ def cmd_ssp(args):
     import tempfile
 
     from fmus.build import build_fmus
-    from fmus.master import instances
-    from fmus.ssp import write_ssp
+    from cosim.master import instances
+    from cosim.ssp import write_ssp
 
     scene = _scene(args)
     name = f"{scene.name}.ssp"
@@ -270,7 +270,7 @@ def cmd_host_env(args):
     import shlex
     import subprocess
 
-    from fmus.host_env import HostEnvError, ecos_binary, host_environment
+    from cosim.host_env import HostEnvError, ecos_binary, host_environment
 
     try:
         env = host_environment()
@@ -288,7 +288,7 @@ def cmd_host_env(args):
 
 def cmd_reproduce(args):
     """The paper's figures 3-13 and report.md (QUICK by default, FULL with --full)."""
-    from slosh.reproduce import FULL, QUICK, reproduce
+    from studies.reproduce import FULL, QUICK, reproduce
 
     _check_scheduler(args.scheduler)
     out = _out(args, ("report.md",), Path("out/reproduce"))
@@ -300,7 +300,7 @@ def cmd_reproduce(args):
 
 def cmd_stability(args):
     """Run the stability matrix (QUICK, or LONG with --long); write stability.md and .json."""
-    from slosh.stability import LONG, QUICK, as_json, markdown, run_case, violent
+    from studies.stability import LONG, QUICK, as_json, markdown, run_case, violent
 
     out = _out(args, ("stability.md", "stability.json"), Path("out/stability"))
     cases = violent() if args.violent else (LONG + violent()) if args.long else QUICK

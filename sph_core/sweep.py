@@ -2,7 +2,7 @@
 of the sway at omega, from the settled layer (with the scene's ramp), from
 the particle state of the previous frequency, or from a layer laid under
 the modal system's wave at that frequency (no ramp for either). The sweep itself
-(continuation, steady state, scheduling) is fmus/rao.py."""
+(continuation, steady state, scheduling) is studies/rao.py."""
 
 import numpy as np
 

@@ -8,7 +8,7 @@ import math
 import pytest
 
 from fmus.parameters import KINEMATICS, modal_values, motion_values, sph_values
-from fmus.slave import FmuStepRefused, Slave
+from cosim.slave import FmuStepRefused, Slave
 from slosh.cli import main
 from scene import load_scene
 

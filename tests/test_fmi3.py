@@ -40,7 +40,7 @@ def _signals(path):
 @pytest.mark.parametrize("overrides", [["run.t_end=2.0"],
                                        ["run.t_end=0.3", "sph.resolution=4", "run.solvers=['sph']"]])
 def test_the_master_runs_fmi3_bitwise_as_fmi2(fmus, fmus3, tmp_path, overrides):
-    from fmus.master import cosimulate
+    from cosim.master import cosimulate
 
     scene = load_scene("lr1", overrides)
     cosimulate(scene, fmus, signals_csv=tmp_path / "fmi2.csv")
@@ -60,8 +60,8 @@ def test_the_master_runs_fmi3_bitwise_as_fmi2(fmus, fmus3, tmp_path, overrides):
 def test_the_fmi3_state_survives_serialization(fmus3):
     """Save after 50 steps, take 50 more; a new instance loaded with the saved
     bytes takes the same 50 steps to the same outputs, the profile included."""
-    from fmus.master import instances
-    from fmus.slave import open_slave
+    from cosim.master import instances
+    from cosim.slave import open_slave
 
     scene = load_scene("lr1", ["run.t_end=1.0"])
     (_, _, motion_values), (_, _, modal_values) = instances(scene)

@@ -20,6 +20,16 @@ pytestmark = pytest.mark.skipif(compiler() is None, reason="the FMUs are built w
 ERROR = 3  # fmi2Error, fmi3Error
 
 
+OPEN = []  # every Host, freed when the module's tests end (an instance left to the interpreter's exit can crash it)
+
+
+@pytest.fixture(scope="module", autouse=True)
+def _free_instances():
+    yield
+    while OPEN:
+        OPEN.pop().s.freeInstance()
+
+
 class Host:
     """An fmpy slave of either FMI version that records its log; `call`
     answers (status, new log lines) in a vocabulary of both versions."""
@@ -41,6 +51,7 @@ class Host:
         else:
             self.s = FMU3Slave(**args)
             self.s.instantiate(logMessage=lambda env, status, cat, msg: self.log.append(msg.decode()))
+        OPEN.append(self)
 
     METHODS = {2: {"setup": "setupExperiment", "enter": "enterInitializationMode", "exit": "exitInitializationMode",
                    "set": "setReal", "get": "getReal", "step": "doStep", "terminate": "terminate"},

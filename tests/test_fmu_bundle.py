@@ -78,7 +78,7 @@ def site(tmp_path_factory):
     ("sph", ["run.t_end=0.3", "sph.resolution=4", "run.solvers=['sph']"]),
 ])
 def test_bare_interpreter_runs_the_fmus_bitwise_as_slosh_run(fmus, site, tmp_path, solver, overrides):
-    from fmus.master import SOLVER_FMUS, cosimulate
+    from cosim.master import SOLVER_FMUS, cosimulate
     from fmus.parameters import motion_values
     from scene import load_scene
 
@@ -109,7 +109,7 @@ def test_a_missing_package_is_named_with_its_install_command(fmus, tmp_path):
 
 TAMPERED = """
 import sys
-from fmus.slave import Slave
+from cosim.slave import Slave
 import motion.ramp as installed
 slave = Slave(sys.argv[1], "motion")
 slave.initialize(0.0, 2.0, {"sway_amplitude": 0.01, "sway_omega": 5.0, "ramp_duration": 10.0})
@@ -144,7 +144,7 @@ def test_the_bundled_code_wins_over_the_installed_slosh(fmus, tmp_path):
 
 MANY = """
 import sys
-from fmus.slave import Slave
+from cosim.slave import Slave
 for i in range(12):
     Slave(sys.argv[1], f"motion{i}").close()
 print("12 instances")
@@ -163,7 +163,7 @@ def test_an_fmu_is_instantiated_many_times_in_one_process(fmus):
 
 STEP = """
 import sys
-from fmus.slave import Slave
+from cosim.slave import Slave
 slave = Slave(sys.argv[1], "motion")
 slave.initialize(0.0, 2.0, {"sway_amplitude": 0.01, "sway_omega": 5.0, "ramp_duration": 0.0})
 slave.step(0.0, 1.0)

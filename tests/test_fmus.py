@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from fmpy.validation import validate_fmu
 
-from fmus.master import cosimulate
+from cosim.master import cosimulate
 from modal_core import ModalSolver, solve_reference
 from scene import load_scene
 from scene.solvers import modal_config, sph_config
@@ -28,7 +28,7 @@ def test_default_parameters_reproduce_the_default_scene(fmus):
     from fmpy import read_model_description
 
     from fmus.parameters import KINEMATICS
-    from fmus.slave import Slave
+    from cosim.slave import Slave
 
     md = read_model_description(str(fmus["ModalSloshing"]))
     units = {v.name: v.unit for v in md.modelVariables}
@@ -57,7 +57,7 @@ def test_default_parameters_reproduce_the_default_scene(fmus):
 
 
 def held_time(scene, k):
-    """Time of the motion the solvers hold over step k (fmus/master.py coupling)."""
+    """Time of the motion the solvers hold over step k (cosim/master.py coupling)."""
     return (k + 1 if scene.run.coupling == "gauss-seidel" else k) * scene.run.comm_step
 
 
@@ -191,7 +191,7 @@ def test_a_modal_only_run_never_imports_sph_core(fmus):
     import subprocess
     import sys
 
-    code = ("import sys; from fmus.master import cosimulate; from scene import load_scene; "
+    code = ("import sys; from cosim.master import cosimulate; from scene import load_scene; "
             f"r = cosimulate(load_scene('lr1', ['run.t_end=0.5']), {{k: r'{fmus['TankMotion']}' if k == 'TankMotion' "
             f"else r'{fmus['ModalSloshing']}' for k in ('TankMotion', 'ModalSloshing')}}); "
             "assert r.completed, r.message; "

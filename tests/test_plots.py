@@ -1,4 +1,4 @@
-"""The run and sweep plots (fmus/plots.py): every axis has a label with its
+"""The run and sweep plots (cosim/plots.py): every axis has a label with its
 unit ([-] for ratios), the title names the scene and the solvers, and no
 label, tick label, title or legend reaches outside the saved figure (the
 upper panels of probes.png once cut their y labels)."""
@@ -8,8 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from fmus import plots
-from fmus.master import Flag, RunResult
+from cosim import plots
+from cosim.master import Flag, RunResult
 from fmus.parameters import KINEMATICS
 from scene import load_scene
 

@@ -1,9 +1,9 @@
-"""The progress line of long runs (fmus.progress): a log file gets plain lines,
+"""The progress line of long runs (cosim.progress): a log file gets plain lines,
 a terminal one line rewritten in place; the estimate counts only this run's work."""
 
 import io
 
-from fmus.progress import Progress
+from cosim.progress import Progress
 
 
 class Terminal(io.StringIO):
@@ -46,7 +46,7 @@ def test_a_serial_sweep_counts_the_periods_of_the_point_under_way(monkeypatch, t
     """A sweep's progress line names the point under way and its period."""
     import numpy as np
 
-    from fmus import rao
+    from studies import rao
     from scene import load_scene
 
     log = io.StringIO()

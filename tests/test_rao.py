@@ -1,5 +1,5 @@
 """Issue 4: frequency sweeps with continuation, steady-state detection,
-restartable output and Dask scheduling (fmus/rao.py)."""
+restartable output and Dask scheduling (studies/rao.py)."""
 
 import csv
 import os
@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from fmus.archive import unpack
-from fmus.rao import compute_point, chains, parse_range, sweep
+from studies.rao import compute_point, chains, parse_range, sweep
 from scene import load_scene
 
 pytestmark = pytest.mark.integration
@@ -163,7 +163,7 @@ def test_sph_point_started_under_the_modal_wave_is_near_its_steady_state_at_once
 def test_sweep_runs_where_numba_may_use_fewer_threads_than_there_are_cores(tmp_path):
     """A sweep in a shell with NUMBA_NUM_THREADS=1 (fewer than the cores):
     each worker asks numba for at most the threads it may use
-    (fmus.rao.worker_threads); asking for cores // workers made every point
+    (studies.rao.worker_threads); asking for cores // workers made every point
     fail with numba's "The number of threads must be between 1 and 1"."""
     out = tmp_path / "sweep"
     args = [sys.executable, "-m", "slosh.cli", "rao", "lr1", "--omega-ratio", "0.9:0.92:0.02", "--direction", "up",

@@ -10,9 +10,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fmus.master import ResumeError, cosimulate
+from cosim.master import ResumeError, cosimulate
 from fmus.parameters import KINEMATICS, modal_values, motion_values, sph_values
-from fmus.slave import Slave
+from cosim.slave import Slave
 from slosh.cli import main
 from scene import load_scene
 
@@ -30,7 +30,7 @@ def read_csv(path):
 @pytest.mark.parametrize("example, scene", [("lr1_osp", ("lr1", ["run.solvers=['modal', 'sph']"])),
                                             ("antiroll_osp", ("antiroll", []))])
 def test_shipped_osp_example_is_what_slosh_osp_writes(example, scene):
-    from fmus.osp import system_structure
+    from cosim.osp import system_structure
 
     shipped = (ROOT / "examples" / example / "OspSystemStructure.xml").read_text()
     assert shipped == system_structure(load_scene(*scene))

@@ -115,8 +115,8 @@ def test_sph_sound_speed_is_raised_where_the_scene_has_bores_or_a_block():
     the liquid starts as a block (h: its height), the scene's own value if
     set; the SPH FMU is given what the rule chose, and a ship's coupled modal
     run decides for its tank (antiroll at 1 N m stays in range, 4 N m breaks)."""
-    from fmus.master import instances
-    from fmus.ship_loop import sound_speed
+    from cosim.master import instances
+    from cosim.ship_loop import sound_speed
     from scene.solvers import sph_sound_speed
 
     def paper(s, h):

@@ -3,7 +3,7 @@
 validation of the coupled ship (quasi-static, anti-roll, energy).
 
 Tolerances and where they come from:
-- master against fmus.ship_loop: the same arithmetic in the same order, so
+- master against cosim.ship_loop: the same arithmetic in the same order, so
   round-off only (1e-12 rad against a roll of 2e-3 rad);
 - quasi-static roll A / c_eff within 2% (issue 12): at omega_ratio 0.05 the
   frozen ship's dynamic amplification 1/(1 - (w/w_eff)^2) is +0.3% and the
@@ -19,7 +19,7 @@ Tolerances and where they come from:
 import numpy as np
 import pytest
 
-from fmus.ship_loop import ShipLoop, ShipPeriods, roll_ship
+from cosim.ship_loop import ShipLoop, ShipPeriods, roll_ship
 from motion.still_liquid import liquid_roll_inertia, liquid_roll_stiffness
 from scene import SceneError, load_scene
 
@@ -51,7 +51,7 @@ def test_a_ship_scene_refuses_what_it_cannot_run(sets, field, text):
 def test_a_ship_alone_needs_no_solver_and_sway_may_stay():
     alone = load_scene("antiroll", ["run.solvers=[]"])
     assert alone.run.solvers == () and alone.rolls
-    from fmus.master import connections, instances
+    from cosim.master import connections, instances
     assert [i[:2] for i in instances(alone)] == [("ship", "ShipRoll")] and connections(alone) == []
     swayed = load_scene("antiroll", ["motion.sway.amplitude=0.001", "motion.sway.omega=2.0"])
     links = connections(swayed)
@@ -62,10 +62,10 @@ def test_a_ship_alone_needs_no_solver_and_sway_may_stay():
 
 @pytest.mark.integration
 def test_the_master_couples_ship_and_tank_as_the_in_process_loop(fmus, tmp_path):
-    """Gauss-Seidel through the FMUs = fmus.ship_loop step for step; Jacobi within 5% of it (with held
+    """Gauss-Seidel through the FMUs = cosim.ship_loop step for step; Jacobi within 5% of it (with held
     inputs both are first order, with half-step shifts of opposite sign: they differ by ~ omega dt = 2%,
     measured 3.1%; with linear inputs, the default, 0.028%)."""
-    from fmus.master import cosimulate
+    from cosim.master import cosimulate
 
     scene = load_scene("antiroll", ["run.t_end=20.0"])
     res = cosimulate(scene, fmus, signals_csv=tmp_path / "signals.csv")
@@ -83,8 +83,8 @@ def test_the_master_couples_ship_and_tank_as_the_in_process_loop(fmus, tmp_path)
 
 
 def _steady_roll(scene, ratio, periods=300):
-    """Steady roll amplitude [rad] at omega = ratio sqrt(c/I) (the sweep's criterion, fmus.rao)."""
-    from fmus.rao import PointSpec, compute_point
+    """Steady roll amplitude [rad] at omega = ratio sqrt(c/I) (the sweep's criterion, studies.rao)."""
+    from studies.rao import PointSpec, compute_point
 
     row, _ = compute_point(PointSpec(scene, "modal", ratio, "none", periods, 5, 1e-3))
     assert row["valid"] and row["steady"], row
@@ -104,7 +104,7 @@ def test_quasi_static_roll_is_the_wave_moment_over_the_reduced_stiffness():
 def test_the_tuned_tank_halves_the_roll_and_splits_the_resonance(tmp_path):
     """At sqrt(c/I) the modal tank takes >= 50% off the ship's roll; its RAO has
     two peaks, one each side, and the ship alone one, at sqrt(c/I)."""
-    from fmus.rao import sweep
+    from studies.rao import sweep
 
     scene = load_scene("antiroll", ["output.plots=false"])
     ratios = np.round(np.arange(0.6, 1.41, 0.04), 2)
@@ -205,7 +205,7 @@ ORDER_RUN = ["run.t_end=8.0", "motion.ramp.duration=2.0"]
 @pytest.fixture(scope="module")
 def fine_roll(fmus):
     """The roll at 8 s of antiroll at 0.000625 s (linear, Gauss-Seidel): the convergence reference."""
-    from fmus.master import cosimulate
+    from cosim.master import cosimulate
 
     return cosimulate(load_scene("antiroll", ORDER_RUN + ["run.comm_step=0.000625", "run.inputs='linear'"]),
                       fmus).signal("ship.roll")[-1]
@@ -222,7 +222,7 @@ def test_the_ship_loop_converges_at_its_order(fmus, fine_roll, inputs, coupling,
     Gauss-Seidel is second order here too (2.00, 2.00, 1.98): the ship lags by
     the step it holds the moment, the tank leads by the step it holds the
     roll, and the two half-step shifts cancel."""
-    from fmus.master import cosimulate
+    from cosim.master import cosimulate
 
     ref, steps = fine_roll, (0.08, 0.04, 0.02, 0.01)
     errs = [abs(cosimulate(load_scene("antiroll", ORDER_RUN + [f"run.comm_step={h}", f"run.inputs='{inputs}'",
@@ -234,8 +234,8 @@ def test_the_ship_loop_converges_at_its_order(fmus, fine_roll, inputs, coupling,
 
 
 def test_the_in_process_loop_follows_linear_inputs_as_the_master(fmus):
-    """run.inputs = 'linear' under Gauss-Seidel: fmus.ship_loop = the FMUs, to round-off."""
-    from fmus.master import cosimulate
+    """run.inputs = 'linear' under Gauss-Seidel: cosim.ship_loop = the FMUs, to round-off."""
+    from cosim.master import cosimulate
 
     scene = load_scene("antiroll", ["run.t_end=10.0", "run.inputs='linear'"])
     res = cosimulate(scene, fmus)
@@ -256,7 +256,7 @@ def test_the_sph_tank_damps_the_roll_where_the_modal_tank_breaks(fmus):
     alone (issue 12; measured at h/dx = 5 over 120 s: 93.9% at the rule's c0 = 25 sqrt(g_max h),
     benchmarks/antiroll_sph.py). The last 5 periods of the run are compared
     with A / (b omega), the ship alone's steady roll at resonance."""
-    from fmus.master import cosimulate
+    from cosim.master import cosimulate
 
     sets = ["ship.wave_moment.amplitude=4.0", "sph.resolution=4"]
     modal = cosimulate(load_scene("antiroll", sets + ["run.t_end=60.0"]), fmus, notify=lambda line: None)
@@ -280,7 +280,7 @@ def test_an_interrupted_ship_run_resumes_to_the_same_signals(fmus, tmp_path):
     """antiroll (linear inputs: the FMUs keep their previous inputs in their
     state), stopped at t = 4.37 s and resumed from its checkpoint: signals.csv
     equal to an uninterrupted run's, bit for bit."""
-    from fmus.master import cosimulate
+    from cosim.master import cosimulate
 
     scene = load_scene("antiroll", ["run.t_end=10.0", "run.checkpoint_interval=2.0"])
     cosimulate(scene, fmus, signals_csv=tmp_path / "whole.csv")

@@ -68,7 +68,7 @@ def test_the_ship_alone_rolls_as_a_damped_oscillator(ship_fmu, ratio):
 
 @pytest.mark.integration
 def test_the_ship_state_survives_serialization_and_bad_parameters_are_refused(ship_fmu):
-    from fmus.slave import FmuStepRefused, Slave
+    from cosim.slave import FmuStepRefused, Slave
 
     a = Slave(ship_fmu, "ship_a")
     a.initialize(0.0, 10.0, {"ramp_duration": 0.0})

@@ -139,7 +139,7 @@ def test_lr1_sway_matches_the_modal_system_in_the_linear_regime():
         b[i] = sph.elevations()[0]
     t = dt * (np.arange(n) + 1)
     sel = t > scene.motion.ramp_duration
-    from fmus.compare import harmonic_fit
+    from cosim.compare import harmonic_fit
     amp_m, ph_m = harmonic_fit(t[sel], a[sel], w)
     amp_s, ph_s = harmonic_fit(t[sel], b[sel], w)
     dphase = ((ph_s - ph_m) / (2 * np.pi) + 0.5) % 1.0 - 0.5

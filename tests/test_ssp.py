@@ -1,4 +1,4 @@
-"""SSP 1.0 archives (fmus/ssp.py) and C++ hosts: the ecos command line runs
+"""SSP 1.0 archives (cosim/ssp.py) and C++ hosts: the ecos command line runs
 `slosh ssp` archives with the environment of `slosh host-env` and gives the
 signals of `slosh run --coupling jacobi`; fmpy's SSP support runs them too.
 
@@ -18,7 +18,7 @@ import zipfile
 import numpy as np
 import pytest
 
-from fmus.ssp import NS, system_structure, write_ssp
+from cosim.ssp import NS, system_structure, write_ssp
 from scene import load_scene
 
 SCENE = ["run.t_end=2.0", "run.coupling='jacobi'", "motion.sway.amplitude=0.005"]  # not the FMUs' defaults
@@ -29,7 +29,7 @@ COMPARED = ["motion.sway", "motion.sway_acc", "modal.eta_095", "modal.eta_099", 
 def test_the_system_structure_holds_the_scene():
     from xml.etree import ElementTree as ET
 
-    from fmus.master import instances
+    from cosim.master import instances
     from fmus.parameters import KINEMATICS
 
     scene = load_scene("lr1", SCENE + ["run.solvers=['modal', 'sph']"])
@@ -53,7 +53,7 @@ def test_the_system_structure_holds_the_scene():
 @pytest.fixture(scope="module")
 def reference(fmus, tmp_path_factory):
     """The scene's archive and `slosh run --coupling jacobi` signals (modal)."""
-    from fmus.master import cosimulate
+    from cosim.master import cosimulate
 
     tmp = tmp_path_factory.mktemp("ssp")
     scene = load_scene("lr1", SCENE)
@@ -63,7 +63,7 @@ def reference(fmus, tmp_path_factory):
 
 
 def _host_env_or_skip():
-    from fmus.host_env import HostEnvError, ecos_binary, host_environment
+    from cosim.host_env import HostEnvError, ecos_binary, host_environment
 
     try:
         return host_environment(), ecos_binary()
@@ -132,7 +132,7 @@ def test_fmpy_runs_the_archive_of_the_default_scene(fmus, tmp_path):
     that is slosh's Jacobi run one row on."""
     from fmpy.ssp.simulation import simulate_ssp
 
-    from fmus.master import cosimulate
+    from cosim.master import cosimulate
 
     scene = load_scene("lr1", ["run.t_end=2.0", "run.coupling='jacobi'"])
     ssp = write_ssp(scene, tmp_path / "lr1.ssp", fmus)

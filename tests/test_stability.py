@@ -1,10 +1,10 @@
-"""Issue 6, item 4: the stability matrix (slosh/stability.py QUICK) at coarse
+"""Issue 6, item 4: the stability matrix (studies/stability.py QUICK) at coarse
 settings; README "Stability at the extremes" holds its table
 (`slosh stability` writes it; `--long` the 2000- and 200-period runs)."""
 
 import pytest
 
-from slosh.stability import EXCESS_LIMIT, QUICK, markdown, run_case, violent
+from studies.stability import EXCESS_LIMIT, QUICK, markdown, run_case, violent
 
 pytestmark = pytest.mark.slow
 

@@ -1,7 +1,7 @@
-"""When a sweep point is steady (fmus/steady.py): the periodic test of the
+"""When a sweep point is steady (studies/steady.py): the periodic test of the
 deterministic solvers against exact and tightened answers, the stochastic
 test of the SPH against synthetic series with a known limit, and the sweep
-folder's lock and merge (fmus/rao.py)."""
+folder's lock and merge (studies/rao.py)."""
 
 import csv
 import math
@@ -9,8 +9,8 @@ import math
 import numpy as np
 import pytest
 
-from fmus import steady
-from fmus.rao import SweepFolder, SweepLocked, merge, parse_range, sweep
+from studies import steady
+from studies.rao import SweepFolder, SweepLocked, merge, parse_range, sweep
 from scene import load_scene
 
 

@@ -7,9 +7,9 @@ import json
 import tempfile
 from pathlib import Path
 
-from fmus.rao import parse_range, sweep
+from studies.rao import parse_range, sweep
 from scene.parse import load_scene
-from slosh.figures import rao
+from studies.figures import rao
 
 HERE = Path(__file__).resolve().parent
 N_POINTS = 52  # 26 frequencies, both branches (README)

@@ -59,9 +59,9 @@ import numpy as np
 
 from fmus.archive import flatten, pack, unpack, write_atomic
 from fmus.parameters import KINEMATICS, modal_values, motion_values, ship_values, sph_values
-from fmus.progress import Progress
-from fmus.ship_loop import sound_speed
-from fmus.slave import FmuStepRefused, open_slave
+from cosim.progress import Progress
+from cosim.ship_loop import sound_speed
+from cosim.slave import FmuStepRefused, open_slave
 
 # solver -> (FMU, parameter values from the scene and the snapshot folder)
 SOLVER_FMUS = {"modal": ("ModalSloshing", lambda scene, snapshot_dir: modal_values(scene)),

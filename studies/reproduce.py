@@ -1,7 +1,7 @@
 """`slosh reproduce`: the paper's comparisons (Figs. 3-13) regenerated as PNG
 and a Markdown report with a table of metrics.
 
-RAOs come from the sweeps of fmus/rao.py (both branches, modal and SPH);
+RAOs come from the sweeps of studies/rao.py (both branches, modal and SPH);
 snapshots and time series from the two solvers driven in lockstep by the
 same kinematics (exact at each SPH step; the modal system holds them over
 the step and sub-steps). QUICK is coarse (h/dx = 4, a few SPH periods per
@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from slosh import figures
+from studies import figures
 from scene import load_scene
 from scene.solvers import modal_config, sph_config
 
@@ -66,7 +66,7 @@ def bifurcation(rows, direction):
 
 
 def _rao(name, settings, out, scheduler, metrics, times):
-    from fmus.rao import parse_range, sweep
+    from studies.rao import parse_range, sweep
 
     t0 = time.perf_counter()
     scene = _scene(name, settings)

@@ -1,7 +1,7 @@
 """Run an OSP system structure in libcosim (Open Simulation Platform) through
 libcosimpy, and read the time series of chosen outputs. libcosim's fixed-step
 algorithm steps all slaves from the same inputs and exchanges the outputs
-after the step (Jacobi order; fmus/master.py coupling "jacobi")."""
+after the step (Jacobi order; cosim/master.py coupling "jacobi")."""
 
 import numpy as np
 

@@ -2,7 +2,7 @@
 Association, 2019) of a scene, for C++ hosts such as the ecos command line:
 SystemStructure.ssd with one component per FMU (resources/<Name>.fmu), the
 nine kinematics connected from TankMotion (and ShipRoll) to each solver and
-the solver's moment back to ShipRoll (fmus.master.connections), the solvers'
+the solver's moment back to ShipRoll (cosim.master.connections), the solvers'
 outputs as connectors, and each component's parameters as one inline
 parameter set named after the scene (ssd:ParameterBindings/ssd:ParameterValues);
 the default experiment runs 0 to run.t_end. The host runs the same
@@ -14,7 +14,7 @@ from pathlib import Path
 from xml.dom import minidom
 from xml.etree import ElementTree as ET
 
-from fmus.master import connections, instances, jacobi
+from cosim.master import connections, instances, jacobi
 from fmus.parameters import KINEMATICS, LOAD_OUTPUTS, PROBE_OUTPUTS, fmi_type
 
 NS = {"ssd": "http://ssp-standard.org/SSP1/SystemStructureDescription",

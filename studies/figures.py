@@ -22,8 +22,8 @@ def _save(fig, path: Path, caption: str) -> Path:
 
 
 def rao(path, title, curves, column, depth, caption) -> Path:
-    """curves: [(label, rows of rao.csv)]; markers as in fmus.plots.draw_rao."""
-    from fmus.plots import draw_rao, legend_rao
+    """curves: [(label, rows of rao.csv)]; markers as in cosim.plots.draw_rao."""
+    from cosim.plots import draw_rao, legend_rao
 
     fig, ax = plt.subplots(figsize=(10, 4.8))
     kinds = set()

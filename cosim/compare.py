@@ -9,7 +9,7 @@ time samples of the co-simulation.
 Window: the second half of the valid part of the run, moved to start at the
 end of the ramp when the ramp ends before the last quarter of that part
 (`window_after_ramp` says whether it does). The valid part ends before the
-first solver's flag (fmus.master.Flag): no sample at or after a flag is
+first solver's flag (cosim.master.Flag): no sample at or after a flag is
 compared."""
 
 import itertools

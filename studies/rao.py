@@ -9,7 +9,7 @@ every point from rest, all points in parallel. The SPH's default start,
 second a point, in this process) and lays each SPH point under the modal
 steady wave of its branch: the SPH points then all run in parallel.
 
-Steady state (fmus/steady.py, docs/steady.md): a point runs whole forcing
+Steady state (studies/steady.py, docs/steady.md): a point runs whole forcing
 periods until its test ends it, or until `max_periods` (steady = 0 in
 rao.csv). A deterministic point (modal system, ship) ends when the distance
 of its last period to the periodic state is bounded below `tol` of each
@@ -39,8 +39,8 @@ from pathlib import Path
 import numpy as np
 
 from fmus.archive import flatten, pack, unpack, write_atomic
-from fmus import steady as steady_test
-from fmus.progress import Progress
+from studies import steady as steady_test
+from cosim.progress import Progress
 from scene.solvers import modal_config, modal_exit, sph_config
 
 VALUES = ("eta_095_max", "eta_099_max", "eta_100_max", "eta_100_min",  # [m] crests at the probes and the trough
@@ -142,7 +142,7 @@ def _observations(ext, trace, n_probes: int, ship: bool):
 
 def _periodic_row(obs, traces, window: int):
     """Values of the last period, each within +- the bounded distance to the
-    periodic state (fmus.steady.periodic_distance, in units of its signal's
+    periodic state (studies.steady.periodic_distance, in units of its signal's
     amplitude; a crest from the mean level moves by twice the signal)."""
     dist = steady_test.periodic_distance(traces, window)
     last = traces[-1]
@@ -154,7 +154,7 @@ def _periodic_row(obs, traces, window: int):
 
 
 def _stochastic_row(obs, window: int):
-    """Each value as its fitted limit (fmus.steady.fitted_limit), or, before
+    """Each value as its fitted limit (studies.steady.fitted_limit), or, before
     MIN_PERIODS, the mean of the last `window` periods with NaN bounds."""
     x = np.asarray(obs, dtype=float)
     out = []
@@ -193,7 +193,7 @@ def compute_point(spec: PointSpec, previous=None, should_stop=None, on_period=No
     eta at the probes [m] (benchmarks follow a transient with it).
 
     The point ends by the periodic test (modal system, ship alone or with
-    the modal tank) or the stochastic one (an SPH tank), fmus/steady.py, or
+    the modal tank) or the stochastic one (an SPH tank), studies/steady.py, or
     at spec.max_periods (steady = 0)."""
     scene = spec.scene
     omega = spec.ratio * (scene.omega_r if scene.ship is None else scene.ship.natural_frequency)
@@ -212,7 +212,7 @@ def compute_point(spec: PointSpec, previous=None, should_stop=None, on_period=No
         numba.set_num_threads(spec.threads)
     ship = scene.ship is not None
     if ship:
-        from fmus.ship_loop import ShipPeriods
+        from cosim.ship_loop import ShipPeriods
 
         stepper, fatal = ShipPeriods(scene, omega, x, state0), 1
     elif spec.solver == "modal":
@@ -525,7 +525,7 @@ def sweep(scene, ratios, direction="up", out_dir=".", n_periods=300, window=5, s
         rows = _sweep_into(folder, scene, ratios, direction, solver, n_periods, window, tol, scheduler, workers,
                            should_stop, start, out_dir)
     if scene.plots:
-        from fmus.plots import plot_rao
+        from cosim.plots import plot_rao
 
         alone = None
         if scene.ship is not None and solver != "none":  # the ship alone beside it: seconds, in alone/

@@ -32,7 +32,7 @@ def _panels(t, panels, title, path, marks=()):
 
 def plot_run(scene, result, out_dir) -> list:
     """probes.png, motion.png, loads.png; a solver's curves end at its flag
-    (fmus.master.Flag), which is marked by a dashed line."""
+    (cosim.master.Flag), which is marked by a dashed line."""
     out_dir = Path(out_dir)
     t = result.time
     solvers = [s for s in scene.run.solvers if f"{s}.eta_095" in result.columns]

@@ -5,8 +5,8 @@ import json
 from pathlib import Path
 
 from fmus.build import build_fmus
-from fmus.compare import compare_run
-from fmus.master import check_solvers_available, cosimulate, instances
+from cosim.compare import compare_run
+from cosim.master import check_solvers_available, cosimulate, instances
 
 
 def run_scene(scene, out_dir, t_end=None, resume=False, should_stop=None) -> dict:
@@ -26,6 +26,6 @@ def run_scene(scene, out_dir, t_end=None, resume=False, should_stop=None) -> dic
     (out / "comparison.json").write_text(json.dumps(report, indent=2))
     files = {"signals": out / "signals.csv", "comparison": out / "comparison.json"}
     if scene.plots and len(result.rows) > 1:
-        from fmus.plots import plot_run
+        from cosim.plots import plot_run
         files["plots"] = plot_run(scene, result, out)
     return {"result": result, "report": report, "files": files}

@@ -1,4 +1,4 @@
-"""The ship-tank loop in one process, step for step what fmus.master does
+"""The ship-tank loop in one process, step for step what cosim.master does
 with ShipRoll and one solver FMU under Gauss-Seidel (ShipRoll steps first
 with the tank moment of t_k held, then the solver with the ship's kinematics
 at t_k+1; tests/test_ship.py checks that both give the same signals), for

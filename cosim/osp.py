@@ -1,13 +1,13 @@
 """OSP system structure (OspSystemStructure.xml, Open Simulation Platform) of a
 scene: the FMUs it needs, their parameters as initial values and the nine
 kinematics connected from TankMotion (and ShipRoll) to each solver and the
-solver's moment back to ShipRoll (fmus.master.connections), so that libcosim (or any
+solver's moment back to ShipRoll (cosim.master.connections), so that libcosim (or any
 OSP host) runs the same co-simulation as `slosh run --coupling jacobi`."""
 
 from xml.dom import minidom
 from xml.etree import ElementTree as ET
 
-from fmus.master import connections, instances, jacobi
+from cosim.master import connections, instances, jacobi
 from fmus.parameters import fmi_type
 
 NAMESPACE = "http://opensimulationplatform.com/MSMI/OSPSystemStructure"
