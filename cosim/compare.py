@@ -8,9 +8,11 @@ time samples of the co-simulation.
 
 Window: the second half of the valid part of the run, moved to start at the
 end of the ramp when the ramp ends before the last quarter of that part
-(`window_after_ramp` says whether it does). The valid part ends before the
-first solver's flag (cosim.master.Flag): no sample at or after a flag is
-compared."""
+(`window_after_ramp` says whether it does). The pair comparison's valid part
+ends before the first solver's flag (cosim.master.Flag): no sample at or after
+a flag is compared. Each solver is also summarised alone over its own valid
+part (`solvers`), so a solver flagged early does not cut the other's
+statistics; a ship scene's roll is summarised over the run (`ship`)."""
 
 import itertools
 
@@ -25,12 +27,13 @@ def analysis_window(scene, t_last):
     return float(start), float(t_last)
 
 
-def valid_end(result) -> float:
-    """Time [s] of the last row before the first flag of any solver (the last row if none)."""
+def valid_end(result, solver=None) -> float:
+    """Time [s] of the last row before the first flag of any solver, or of
+    `solver` alone (the last row if none)."""
     t = result.time
     if not t.size:
         return 0.0
-    first = min((f.time for f in result.flags), default=np.inf)
+    first = min((f.time for f in result.flags if solver in (None, f.solver)), default=np.inf)
     before = t[t < first - 1e-9]
     return float(before[-1]) if before.size else 0.0
 
@@ -83,6 +86,9 @@ def compare_run(scene, result, probes=("eta_095", "eta_099", "eta_100")) -> dict
                         for f in result.flags},
               "window_s": [w0, w1], "window_after_ramp": bool(w0 >= ramp_end - 1e-9),
               "forcing_omega_rad_s": omega, "probes": {}, "pairs": []}
+    report["solvers"] = {s: _alone(scene, result, s, probes, omega) for s in solvers}
+    if "ship.roll" in result.columns:
+        report["ship"] = {"roll_rad": signal_stats(t, result.signal("ship.roll"), omega)} if t.size > 1 else {}
     if sel.sum() < 2:
         return report
     ts = t[sel]
@@ -93,3 +99,14 @@ def compare_run(scene, result, probes=("eta_095", "eta_099", "eta_100")) -> dict
             d = compare_pair(ts, result.signal(f"{a}.{p}")[sel], result.signal(f"{b}.{p}")[sel], omega)
             report["pairs"].append({"a": a, "b": b, "probe": p, **d})
     return report
+
+
+def _alone(scene, result, solver, probes, omega) -> dict:
+    """One solver's statistics over the window of its own valid part."""
+    t = result.time
+    w0, w1 = analysis_window(scene, valid_end(result, solver))
+    sel = (t >= w0) & (t <= w1)
+    out = {"window_s": [w0, w1], "probes": {}}
+    if sel.sum() >= 2:
+        out["probes"] = {p: signal_stats(t[sel], result.signal(f"{solver}.{p}")[sel], omega) for p in probes}
+    return out

@@ -5,6 +5,7 @@ allowed range. FMU parameters set by a host go through the same functions
 
 import math
 import tomllib
+from dataclasses import replace
 from importlib import resources
 from pathlib import Path
 
@@ -204,10 +205,7 @@ def scene_from_dict(raw: dict, base_dir=".") -> Scene:
     comm = rs.num("comm_step", 0.01, lo=0.0, hi=t_end, hi_open=False,
                   rng=f"in (0, run.t_end = {t_end:g}] s")
     solvers = rs.get("solvers", ["modal"])
-    if (not isinstance(solvers, list) or (not solvers and ship is None)
-            or any(s not in SOLVERS for s in solvers) or len(set(solvers)) != len(solvers)):
-        what = "a list" if ship is not None else "a non-empty list"  # [ship] alone: no solver
-        raise SceneError("run.solvers", f"must be {what} of distinct names from {list(SOLVERS)}, got {solvers!r}")
+    check_solvers(solvers, ship)
     coupling = rs.text("coupling", "gauss-seidel")
     if coupling not in COUPLINGS:
         raise SceneError("run.coupling", f"must be one of {list(COUPLINGS)}, got {coupling!r}")
@@ -239,10 +237,7 @@ def scene_from_dict(raw: dict, base_dir=".") -> Scene:
     run = RunSpec(t_end, comm, tuple(solvers), coupling, checkpoint_interval, on_invalid, fmi, inputs)
     scene = Scene(name, tank, fluid, motion, run, modal, sph, tuple(float(p) for p in probes), plots, str(base_dir),
                   ship)
-    if motion.table is not None:
-        tab = scene.motion_config().table
-        if t_end > tab.time[-1]:
-            raise SceneError("run.t_end", f"= {t_end:g} s lies beyond the end of the motion table ({tab.time[-1]:g} s)")
+    check_table_end(scene)
     geff, when = scene.min_effective_gravity()
     if geff <= 0.0:
         where = "motion.table" if motion.table is not None else "motion.heave.amplitude"
@@ -251,6 +246,41 @@ def scene_from_dict(raw: dict, base_dir=".") -> Scene:
                          f"allowed: g cos(theta) + heave_acc cos(theta) - sway_acc sin(theta) > 0 "
                          f"(harmonic heave: amplitude omega^2 < g = {G} m/s^2)")
     return scene
+
+
+def check_solvers(solvers, ship) -> None:
+    """run.solvers: distinct names from SOLVERS, at least one unless the ship runs alone."""
+    if (not isinstance(solvers, list) or (not solvers and ship is None)
+            or any(s not in SOLVERS for s in solvers) or len(set(solvers)) != len(solvers)):
+        what = "a list" if ship is not None else "a non-empty list"  # [ship] alone: no solver
+        raise SceneError("run.solvers", f"must be {what} of distinct names from {list(SOLVERS)}, got {solvers!r}")
+
+
+def check_table_end(scene: Scene) -> None:
+    """run.t_end within a motion table, where the motion is one."""
+    if scene.motion.table is not None:
+        tab = scene.motion_config().table
+        if scene.run.t_end > tab.time[-1]:
+            raise SceneError("run.t_end", f"= {scene.run.t_end:g} s lies beyond the end of the motion table "
+                             f"({tab.time[-1]:g} s)")
+
+
+def with_run(scene: Scene, solvers=None, t_end=None) -> Scene:
+    """The scene with run.solvers and/or run.t_end [s] replaced, checked as in a scene file."""
+    run = scene.run
+    if solvers is not None:
+        check_solvers(list(solvers), scene.ship)
+        if scene.ship is not None:
+            check_ship(scene.ship, scene.motion, list(solvers), scene.tank, scene.fluid, run.inputs, run.comm_step)
+        run = replace(run, solvers=tuple(solvers))
+    if t_end is not None:
+        if not (math.isfinite(t_end) and t_end >= run.comm_step):
+            raise SceneError("run.t_end", f"= {t_end!r} is out of range: allowed >= run.comm_step = "
+                             f"{run.comm_step:g} s (finite)")
+        run = replace(run, t_end=float(t_end))
+    out = replace(scene, run=run)
+    check_table_end(out)
+    return out
 
 
 def apply_override(raw: dict, assignment: str) -> None:

@@ -97,7 +97,8 @@ def cmd_show(args):
 
 
 def cmd_build(args):
-    from fmus.build import MODELS, build_fmus
+    from fmus.build import MODELS
+    from slosh.api import build_fmus
 
     out = _out(args, [f"{n}.fmu" for n in MODELS], Path("fmus_out"))
     for name, path in build_fmus(out, fmi=args.fmi or 2).items():
@@ -136,14 +137,14 @@ RUN_FILES = ("signals.csv", "comparison.json", "probes.png", "motion.png", "load
 
 def cmd_run(args):
     from cosim.master import CHECKPOINT
-    from cosim.pipeline import run_scene
+    from slosh.api import run
 
     scene = _scene(args)
     out = _out(args, RUN_FILES, outdir.default(scene.name), interrupted=CHECKPOINT)
     t0 = time.perf_counter()
     with StopRequest() as stop:
-        res = run_scene(scene, out, resume=args.resume, should_stop=stop.requested)
-    r = res["result"]
+        res = run(scene, out=out, resume=args.resume, should_stop=stop.requested)
+    r = res._result
     resumed = "" if r.resumed_at is None else f" (resumed at t = {r.resumed_at:.6g} s)"
     print(f"{scene.name}: {'completed' if r.completed else 'STOPPED'} at t = {r.time[-1]:.6g} s "
           f"in {time.perf_counter() - t0:.1f} s wall{resumed}")
@@ -151,8 +152,8 @@ def cmd_run(args):
         print(f"  reason: {r.message}")
     for f in r.flags:
         print(f"  {f.solver}: invalid from t = {f.time:.6g} s ({f.action}); compared up to "
-              f"t = {res['report']['window_s'][1]:.6g} s")
-    for key, path in res["files"].items():
+              f"t = {res.comparison['window_s'][1]:.6g} s")
+    for key, path in res.files.items():
         for p in (path if isinstance(path, list) else [path]):
             print(f"  {key}: {p}")
     return exit_status(r, stop.requested())
@@ -168,9 +169,8 @@ def exit_status(result, interrupted: bool) -> int:
 
 
 def cmd_rao(args):
-    from studies.rao import SweepInterrupted, check_settings, parse_range, start_of, sweep
-
-    from studies.rao import default_tol
+    from slosh.api import rao
+    from studies.rao import SweepInterrupted, check_settings, default_tol, parse_range, start_of
 
     tol = default_tol(args.solver) if args.tol is None else args.tol
     check_settings(args.periods, args.window, tol, args.workers)  # sweep() checks them again, as a library
@@ -182,9 +182,8 @@ def cmd_rao(args):
     t0 = time.perf_counter()
     try:
         with StopRequest() as stop:
-            rows = sweep(scene, ratios, args.direction, out, args.periods, args.window, args.solver, tol,
-                         args.scheduler, args.workers, should_stop=stop.requested, force=args.force,
-                         start=args.start)
+            rows = rao(scene, ratios, args.direction, args.solver, args.periods, args.window, tol, args.start, out,
+                       args.scheduler, args.workers, force=args.force, should_stop=stop.requested)
     except SweepInterrupted as exc:
         again = [a for a in args.argv if a != "--force"]
         if args.out is None:
@@ -300,18 +299,20 @@ def cmd_reproduce(args):
 
 def cmd_stability(args):
     """Run the stability matrix (QUICK, or LONG with --long); write stability.md and .json."""
-    from studies.stability import LONG, QUICK, as_json, markdown, run_case, violent
+    from slosh.api import stability
+    from studies.stability import as_json, markdown
 
     out = _out(args, ("stability.md", "stability.json"), Path("out/stability"))
-    cases = violent() if args.violent else (LONG + violent()) if args.long else QUICK
-    outcomes = []
-    for i, case in enumerate(cases):
-        outcomes.append(run_case(case))
-        o = outcomes[-1]
-        print(f"[{i + 1}/{len(cases)}] {case.solver:5s} {case.name}: {o.verdict} "
+    done = []
+
+    def report(case, o, k, total):
+        done.append(o)
+        print(f"[{k}/{total}] {case.solver:5s} {case.name}: {o.verdict} "
               f"({o.periods:.3g} periods, {o.wall:.1f} s)", flush=True)
-        (out / "stability.md").write_text(markdown(outcomes))  # as it goes
-        (out / "stability.json").write_text(json.dumps(as_json(outcomes), indent=2))
+        (out / "stability.md").write_text(markdown(done))  # as it goes
+        (out / "stability.json").write_text(json.dumps(as_json(done), indent=2))
+
+    outcomes = stability("violent" if args.violent else "long" if args.long else "quick", on_outcome=report)
     print(markdown(outcomes))
     return 0 if all(o.verdict != "FAIL" for o in outcomes) else 1
 

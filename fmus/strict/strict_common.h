@@ -22,6 +22,15 @@ typedef struct { unsigned vr; char type[16]; char causality, variability; char n
 typedef struct { Variable *v; size_t n; } Variables;
 
 static char load_error[4608];
+static void *pythonfmu_library;
+
+/* When the host unloads this library (fmpy does after fmiXFreeInstance), pythonfmu's goes too, while the
+ * host's Python still runs: left to the process's exit, its destructors ran after Python had finalized
+ * and corrupted the heap ("corrupted double-linked list" at the exit of some pytest sessions). */
+__attribute__((destructor)) static void unload_pythonfmu(void) {
+    if (pythonfmu_library) dlclose(pythonfmu_library);
+    pythonfmu_library = NULL;
+}
 
 /* <this library>.so -> <this library>.pythonfmu.so, loaded; NULL (load_error says why) if it cannot be. */
 static void *load_pythonfmu(void *anchor) {
@@ -40,6 +49,7 @@ static void *load_pythonfmu(void *anchor) {
     strcpy(path + n - 3, ".pythonfmu.so");
     void *lib = dlopen(path, RTLD_NOW | RTLD_LOCAL);
     if (!lib) snprintf(load_error, sizeof load_error, "cannot load %s: %s", path, dlerror());
+    pythonfmu_library = lib;
     return lib;
 }
 

@@ -1,0 +1,205 @@
+"""slosh's Python API: the operations of the command line as functions that
+return data (docs/api.md).
+
+    import slosh
+    sc = slosh.scene("lr1", **{"motion.sway.omega_ratio": 1.02, "sph.resolution": 6})
+    r = slosh.run(sc, solvers=["modal", "sph"], t_end=10.0)
+    r.signals["modal.eta_100"], r.comparison["pairs"], r.plot("out/lr1")
+
+Bad input raises `SceneError` (a scene field: `.field` names it, the message
+gives the value and the allowed range) or `ValueError` (an argument), before
+anything long starts. Nothing is written unless an `out` folder is given."""
+
+import json
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from scene import SceneError, load_scene
+
+__all__ = ["SceneError", "scene", "run", "Run", "rao", "build_fmus", "stability"]
+
+
+def scene(name_or_path, **overrides):
+    """The validated scene (scene.Scene) of a built-in name or a TOML file.
+
+    Parameters
+    ----------
+    name_or_path : str or Path
+        a built-in scene (`slosh scenes` lists them) or a scene file.
+    **overrides
+        fields as the CLI's ``--set`` keys, with their values:
+        ``scene("lr1", **{"sph.resolution": 10})``, or with ``__`` for the dot:
+        ``scene("lr1", sph__resolution=10)``. Values in SI units.
+
+    Raises
+    ------
+    SceneError
+        a field missing, unknown or out of range (its `field` attribute names it).
+    """
+    sets = [f"{key.replace('__', '.')}={json.dumps(value)}" for key, value in overrides.items()]
+    return load_scene(str(name_or_path), sets)
+
+
+@dataclass
+class Run:
+    """The result of `run`.
+
+    Attributes
+    ----------
+    scene : scene.Scene
+        the scene that ran.
+    signals : numpy structured array
+        one record per communication step: ``time`` [s] and every output as
+        ``"<instance>.<variable>"`` (``modal.eta_100`` [m], ``sph.force_x`` [N],
+        ``motion.sway`` [m], ...), as ``fmpy.simulate_fmu`` returns its results.
+    comparison : dict
+        the probe statistics of each solver over its own valid span
+        (``comparison["solvers"]``), those of both over their common span
+        (``"probes"``) and the pair's amplitude ratio, phase and RMS
+        difference (``"pairs"``); with a ship, the roll statistics (``"ship"``).
+        The same dict as comparison.json (docs/running.md).
+    flags : list of cosim.master.Flag
+        each solver that left its range: ``.solver``, ``.time`` [s], ``.reason``, ``.action``.
+    completed : bool
+        the run reached its end time.
+    message : str
+    files : dict
+        what was written (empty without `out`).
+    """
+    scene: object
+    signals: np.ndarray
+    comparison: dict
+    flags: list
+    completed: bool
+    message: str
+    files: dict
+    _result: object
+
+    def plot(self, out_dir) -> list:
+        """Draw probes.png, motion.png and loads.png into out_dir; returns their paths."""
+        from cosim.plots import plot_run
+
+        out = Path(out_dir)
+        out.mkdir(parents=True, exist_ok=True)
+        return plot_run(self.scene, self._result, out)
+
+
+def _records(columns, values) -> np.ndarray:
+    """A structured array of `values` (rows) with one float field per column."""
+    arr = np.asarray(values, dtype=float).reshape(-1, len(columns))
+    rec = np.zeros(arr.shape[0], dtype=[(c, float) for c in columns])
+    for i, c in enumerate(columns):
+        rec[c] = arr[:, i]
+    return rec
+
+
+def run(scene, solvers=None, t_end=None, out=None, resume=False, should_stop=None) -> Run:
+    """Co-simulate a scene through its FMUs (what ``slosh run`` does).
+
+    Parameters
+    ----------
+    scene : scene.Scene
+        from `scene`.
+    solvers : list of str, optional
+        ``["modal"]``, ``["sph"]``, ``["modal", "sph"]`` (or ``[]``: a ship
+        alone); default the scene's ``run.solvers``.
+    t_end : float, optional
+        end time [s]; default the scene's ``run.t_end``.
+    out : str or Path, optional
+        a folder for the FMUs, signals.csv, comparison.json, the checkpoint and
+        the plots (``scene.plots``); None: nothing is written or kept.
+    resume : bool
+        go on from the checkpoint of an interrupted run in `out`.
+    should_stop : callable, optional
+        asked after each communication step; True stops the run there (with a
+        checkpoint in `out`), as SIGINT does for the CLI.
+    """
+    from cosim.pipeline import run_scene
+    from scene.parse import with_run
+
+    scene = with_run(scene, solvers, t_end)
+    if resume and out is None:
+        raise ValueError("resume: needs the out folder of the interrupted run")
+    res = run_scene(scene, out, resume=resume, should_stop=should_stop)
+    r = res["result"]
+    return Run(scene, _records(r.columns, r.rows), res["report"], list(r.flags), r.completed, r.message,
+               res["files"], r)
+
+
+def rao(scene, omega_ratio, direction="up", solver="modal", periods=300, window=5, tol=None, start=None,
+        out=None, scheduler="serial", workers=None, force=False, should_stop=None) -> np.ndarray:
+    """A frequency sweep (what ``slosh rao`` does): one record per point.
+
+    Parameters
+    ----------
+    omega_ratio : str or sequence of float
+        ``"0.8:1.3:0.02"`` (start:stop:step) or the ratios themselves: sway
+        frequency / omega_r (with [ship]: wave-moment frequency / sqrt(c/I)).
+    direction : "up", "down", "both" or "none"
+    solver : "modal", "sph" or "none" (a ship alone)
+    periods, window, tol, start
+        as the CLI's ``--periods``, ``--window``, ``--tol`` (default by solver,
+        docs/steady.md) and ``--start``.
+    out : str or Path, optional
+        the sweep folder (rao.csv, sweep.json, states; a rerun finishes it);
+        None: a temporary folder, removed.
+    scheduler : "serial", "local" (a Dask LocalCluster) or a Dask scheduler address
+    workers : int, optional
+        Dask workers of the local cluster.
+    force : bool
+        start over in an `out` folder that holds a sweep of another scene or settings.
+    should_stop : callable, optional
+        True stops the sweep after the points under way (studies.rao.SweepInterrupted).
+
+    Returns
+    -------
+    numpy structured array with the fields of rao.csv (docs/steady.md): the
+    values [m, rad] with their bounds ``_lo``/``_hi``, ``steady``, ``periods``, ...
+    """
+    from studies.rao import check_settings, default_tol, parse_range, start_of, sweep
+
+    tol = default_tol(solver) if tol is None else tol
+    check_settings(periods, window, tol, workers)
+    ratios = parse_range(omega_ratio) if isinstance(omega_ratio, str) else np.asarray(omega_ratio, dtype=float)
+    start_of(solver, direction, start, scene.ship is not None)
+    with tempfile.TemporaryDirectory(prefix="slosh_rao_") as tmp:
+        rows = sweep(scene, ratios, direction, out if out is not None else tmp, periods, window, solver, tol,
+                     scheduler, workers, should_stop=should_stop, force=force, start=start)
+    if not rows:
+        return np.zeros(0)
+    names = list(rows[0])
+    dtype = [(n, "U4" if n == "direction" else float) for n in names]
+    return np.array([tuple(r[n] for n in names) for r in rows], dtype=dtype)
+
+
+def build_fmus(out, names=None, fmi=2) -> dict:
+    """Build the FMUs into `out` (what ``slosh build-fmus`` does); {name: path}.
+    names: some of TankMotion, ModalSloshing, SPHSloshing, ShipRoll (default all); fmi: 2 or 3."""
+    from fmus.build import MODELS
+    from fmus.build import build_fmus as build
+
+    return build(out, tuple(MODELS) if names is None else tuple(names), fmi=fmi)
+
+
+def stability(cases="quick", on_outcome=None) -> list:
+    """Run the stability matrix (what ``slosh stability`` does): a list of
+    studies.stability.Outcome (``.verdict`` PASS/FAIL/..., ``.periods``,
+    ``.wall`` [s], ...). cases: "quick", "long", "violent", or a list of
+    studies.stability.Case; on_outcome(case, outcome, done, total) is called
+    after each case."""
+    from studies.stability import LONG, QUICK, run_case, violent
+
+    named = {"quick": lambda: QUICK, "long": lambda: LONG + violent(), "violent": violent}
+    if isinstance(cases, str):
+        if cases not in named:
+            raise ValueError(f"cases: = {cases!r} is not one of {sorted(named)} (or a list of Case)")
+        cases = named[cases]()
+    outcomes = []
+    for case in cases:
+        outcomes.append(run_case(case))
+        if on_outcome is not None:
+            on_outcome(case, outcomes[-1], len(outcomes), len(cases))
+    return outcomes
