@@ -199,3 +199,14 @@ def test_a_modal_only_run_never_imports_sph_core(fmus):
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     assert out.returncode == 0, out.stderr[-2000:]
     assert out.stdout.strip().splitlines()[-1] == "[]"
+
+
+def test_the_variable_table_in_the_docs_is_the_fmus(fmus):
+    """docs/fmu-variables.md is what the FMUs declare (regenerate it with
+    `python -m fmus.variables > docs/fmu-variables.md` after a change)."""
+    from pathlib import Path
+
+    from fmus.variables import table
+
+    doc = Path(__file__).parent.parent / "docs" / "fmu-variables.md"
+    assert table(fmus) == doc.read_text()
