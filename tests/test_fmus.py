@@ -210,3 +210,26 @@ def test_the_variable_table_in_the_docs_is_the_fmus(fmus):
 
     doc = Path(__file__).parent.parent / "docs" / "fmu-variables.md"
     assert table(fmus) == doc.read_text()
+
+
+def test_a_host_of_its_own_couples_the_fmus_as_slosh_run_does(fmus, tmp_path):
+    """examples/own_host/couple_with_fmpy.py (plain fmpy, Jacobi order, no
+    parameter set) gives eta at the wall of `slosh run lr1 --solvers modal
+    --coupling jacobi`, bit for bit."""
+    import csv
+    import sys
+    from pathlib import Path
+
+    from slosh.cli import main
+
+    sys.path.insert(0, str(Path(__file__).parent.parent / "examples" / "own_host"))
+    try:
+        import couple_with_fmpy
+        eta = couple_with_fmpy.main([str(Path(fmus["TankMotion"]).parent), "--t-end", "2"])
+    finally:
+        sys.path.pop(0)
+    assert main(["run", "lr1", "--solvers", "modal", "--coupling", "jacobi", "--t-end", "2",
+                 "--out", str(tmp_path / "run")]) == 0
+    with open(tmp_path / "run" / "signals.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert eta == [float(r["modal.eta_100"]) for r in rows[1:]] and max(eta) > 0.0
