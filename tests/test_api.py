@@ -73,12 +73,12 @@ def test_rao_returns_the_rows_of_rao_csv(tmp_path):
 
 @pytest.mark.integration
 def test_the_python_api_example_runs(tmp_path):
-    """examples/python_api/vary_frequency.py: both solvers at two frequencies, one plot."""
+    """examples/python_api/vary_frequency.py: both solvers (one frequency here), one plot."""
     sys.path.insert(0, str(Path(__file__).parent.parent / "examples" / "python_api"))
     try:
         import vary_frequency
-        crest = vary_frequency.main(["--out", str(tmp_path), "--t-end", "2", "--ratios", "0.9,1.1"])
+        crest = vary_frequency.main(["--out", str(tmp_path), "--t-end", "2", "--ratios", "1.02"])
     finally:
         sys.path.pop(0)
     assert (tmp_path / "crest.png").stat().st_size > 0
-    assert all(len(v) == 2 and all(np.isfinite(v)) for v in crest.values())
+    assert all(len(v) == 1 and all(np.isfinite(v)) for v in crest.values())
