@@ -1,9 +1,12 @@
 """slosh: FMI co-simulation components for liquid sloshing in ship tanks.
 
 The Python API (slosh.api, docs/api.md): `scene`, `run`, `rao`,
-`build_fmus`, `stability`; bad scene input raises `SceneError`."""
+`rao_merge`, `build_fmus`, `osp`, `ssp`, `reproduce`, `stability`; bad
+scene input raises `SceneError`."""
 
-from slosh.api import Run, SceneError, build_fmus, rao, run, scene, stability
+from slosh.api import (Run, SceneError, build_fmus, osp, rao, rao_merge, reproduce, run, scene, ssp,
+                       stability)
 
 __version__ = "0.1.0"
-__all__ = ["SceneError", "Run", "scene", "run", "rao", "build_fmus", "stability"]
+__all__ = ["SceneError", "Run", "scene", "run", "rao", "rao_merge", "build_fmus", "osp", "ssp", "reproduce",
+           "stability"]

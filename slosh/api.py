@@ -19,7 +19,8 @@ import numpy as np
 
 from scene import SceneError, load_scene
 
-__all__ = ["SceneError", "scene", "run", "Run", "rao", "build_fmus", "stability"]
+__all__ = ["SceneError", "scene", "run", "Run", "rao", "rao_merge", "build_fmus", "osp", "ssp", "reproduce",
+           "stability"]
 
 
 def scene(name_or_path, **overrides):
@@ -168,11 +169,70 @@ def rao(scene, omega_ratio, direction="up", solver="modal", periods=300, window=
     with tempfile.TemporaryDirectory(prefix="slosh_rao_") as tmp:
         rows = sweep(scene, ratios, direction, out if out is not None else tmp, periods, window, solver, tol,
                      scheduler, workers, should_stop=should_stop, force=force, start=start)
+    return _rows(rows)
+
+
+def rao_merge(out, parts) -> np.ndarray:
+    """Join the folders `parts` of one sweep, split by branch or frequency range,
+    into the sweep folder `out` (what ``slosh rao-merge`` does); the rows as `rao` returns them."""
+    from studies.rao import merge
+
+    return _rows(merge(out, [str(p) for p in parts]))
+
+
+def _rows(rows) -> np.ndarray:
+    """Sweep rows (dicts) as a numpy structured array (direction as text)."""
     if not rows:
         return np.zeros(0)
     names = list(rows[0])
     dtype = [(n, "U4" if n == "direction" else float) for n in names]
     return np.array([tuple(r[n] for n in names) for r in rows], dtype=dtype)
+
+
+def osp(scene, out, run=False) -> dict:
+    """The FMUs and OspSystemStructure.xml of a scene for an OSP host (what ``slosh osp`` does);
+    with run, libcosim (libcosimpy) runs it. Returns {"structure": path, "fmus": {name: path}} and,
+    with run, "signals": {"time": [s], "<instance>.<variable>": samples}."""
+    from cosim.master import instances
+    from cosim.osp import system_structure
+    from fmus.build import build_fmus as build
+    from fmus.parameters import PROBE_OUTPUTS
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    fmus = build(out / "fmus", sorted({fmu for _, fmu, _ in instances(scene)}))
+    xml = out / "OspSystemStructure.xml"
+    xml.write_text(system_structure(scene))
+    res = {"structure": xml, "fmus": fmus}
+    if run:
+        from cosim.libcosim_host import run_osp
+
+        steps = int(round(scene.run.t_end / scene.run.comm_step))
+        res["signals"] = run_osp(xml, steps, {**{s: list(PROBE_OUTPUTS) for s in scene.run.solvers},
+                                              **({"ship": ["roll", "tank_moment"]} if scene.ship else {})})
+    return res
+
+
+def ssp(scene, path) -> Path:
+    """An SSP 1.0 archive of a scene with its FMUs inside, for C++ hosts such as
+    the ecos command line (what ``slosh ssp`` does); returns its path."""
+    from cosim.master import instances
+    from cosim.ssp import write_ssp
+    from fmus.build import build_fmus as build
+
+    with tempfile.TemporaryDirectory(prefix="slosh_ssp_") as tmp:
+        return write_ssp(scene, Path(path), build(tmp, [fmu for _, fmu, _ in instances(scene)]))
+
+
+def reproduce(full=False, out="out/reproduce", scheduler="local") -> dict:
+    """The paper's figures 3-13 and report.md (what ``slosh reproduce`` does),
+    QUICK or FULL (docs/reproduce.md); returns {"files": [...], ...} as studies.reproduce.reproduce."""
+    from studies.reproduce import FULL, QUICK
+    from studies.reproduce import reproduce as make
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    return make(FULL if full else QUICK, out, scheduler)
 
 
 def build_fmus(out, names=None, fmi=2) -> dict:

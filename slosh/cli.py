@@ -202,9 +202,9 @@ def cmd_rao(args):
 
 
 def cmd_rao_merge(args):
-    from studies.rao import merge
+    from slosh.api import rao_merge
 
-    rows = merge(args.out, args.folders)
+    rows = rao_merge(args.out, args.folders)
     print(f"{len(rows)} points in {Path(args.out) / 'rao.csv'} (from {', '.join(args.folders)}); "
           f"slosh rao with the sweep's command and --out {args.out} computes what is missing")
 
@@ -218,46 +218,32 @@ def cmd_osp(args):
     """FMUs and OspSystemStructure.xml of a scene for an OSP host; --run runs it in libcosim."""
     import csv
 
-    from fmus.build import build_fmus
-    from cosim.master import instances
-    from cosim.osp import system_structure
-    from fmus.parameters import PROBE_OUTPUTS
+    from slosh.api import osp
 
     scene = _scene(args)
     out = _out(args, ("fmus", "OspSystemStructure.xml", "libcosim_signals.csv"), outdir.default(scene.name, "-osp"))
-    build_fmus(out / "fmus", sorted({fmu for _, fmu, _ in instances(scene)}))
-    xml = out / "OspSystemStructure.xml"
-    xml.write_text(system_structure(scene))
-    print(f"wrote {xml} and {out / 'fmus'}")
+    t0 = time.perf_counter()
+    res = osp(scene, out, run=args.run)
+    print(f"wrote {res['structure']} and {out / 'fmus'}")
     if args.run:
-        from cosim.libcosim_host import run_osp
-
         steps = int(round(scene.run.t_end / scene.run.comm_step))
-        t0 = time.perf_counter()
-        res = run_osp(xml, steps, {**{s: list(PROBE_OUTPUTS) for s in scene.run.solvers},
-                                   **({"ship": ["roll", "tank_moment"]} if scene.ship else {})})
         with open(out / "libcosim_signals.csv", "w", newline="") as f:
             w = csv.writer(f)
-            w.writerow(list(res))
-            w.writerows(zip(*[[repr(float(x)) for x in v] for v in res.values()]))
+            w.writerow(list(res["signals"]))
+            w.writerows(zip(*[[repr(float(x)) for x in v] for v in res["signals"].values()]))
         print(f"libcosim: {steps} steps in {time.perf_counter() - t0:.1f} s; wrote {out / 'libcosim_signals.csv'}")
 
 
 def cmd_ssp(args):
     """An SSP 1.0 archive of a scene (its FMUs inside) for C++ hosts such as the ecos command line."""
     import shlex
-    import tempfile
 
-    from fmus.build import build_fmus
-    from cosim.master import instances
-    from cosim.ssp import write_ssp
+    from slosh.api import ssp
 
     scene = _scene(args)
     name = f"{scene.name}.ssp"
     out = _out(args, (name,), outdir.default(scene.name, "-ssp"))
-    with tempfile.TemporaryDirectory(prefix="slosh_ssp_") as tmp:
-        fmus = build_fmus(tmp, [fmu for _, fmu, _ in instances(scene)])
-        path = write_ssp(scene, out / name, fmus)
+    path = ssp(scene, out / name)
     print(f"wrote {path}; run it in ecos with:")
     print(f"  slosh host-env ecos simulate --path {shlex.quote(str(path))} --parameterSet {shlex.quote(scene.name)} "
           f"--stopTime {scene.run.t_end:g} --stepSize {scene.run.comm_step:g}")
@@ -287,12 +273,12 @@ def cmd_host_env(args):
 
 def cmd_reproduce(args):
     """The paper's figures 3-13 and report.md (QUICK by default, FULL with --full)."""
-    from studies.reproduce import FULL, QUICK, reproduce
+    from slosh.api import reproduce
 
     _check_scheduler(args.scheduler)
     out = _out(args, ("report.md",), Path("out/reproduce"))
     t0 = time.perf_counter()
-    res = reproduce(FULL if args.full else QUICK, out, args.scheduler)
+    res = reproduce(args.full, out, args.scheduler)
     print(f"wrote {len(res['files'])} figures and {out / 'report.md'} in "
           f"{time.perf_counter() - t0:.0f} s")
 

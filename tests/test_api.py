@@ -82,3 +82,16 @@ def test_the_python_api_example_runs(tmp_path):
         sys.path.pop(0)
     assert (tmp_path / "crest.png").stat().st_size > 0
     assert all(len(v) == 1 and all(np.isfinite(v)) for v in crest.values())
+
+
+@pytest.mark.integration
+def test_the_host_files_as_data(tmp_path):
+    """slosh.osp and slosh.ssp return what they wrote (the CLI's osp and ssp call them)."""
+    import zipfile
+
+    sc = slosh.scene("lr1")
+    res = slosh.osp(sc, tmp_path / "osp")
+    assert res["structure"].read_text().startswith("<?xml") and set(res["fmus"]) == {"TankMotion", "ModalSloshing"}
+    path = slosh.ssp(sc, tmp_path / "lr1.ssp")
+    with zipfile.ZipFile(path) as z:
+        assert "SystemStructure.ssd" in z.namelist()
