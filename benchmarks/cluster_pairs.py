@@ -323,13 +323,11 @@ def deviation(a, b) -> list:
     return [float(np.abs(a[k] - b[k]).max() / np.abs(b[k]).max()) for k in range(3)]
 
 
-def timed(fn, repeat):
-    ts = []
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        ts.append(time.perf_counter() - t0)
-    return float(np.median(ts))
+def timed(fn) -> float:
+    """Wall time [s] of one call of fn."""
+    t0 = time.perf_counter()
+    fn()
+    return time.perf_counter() - t0
 
 
 VARIANTS = {"c4_f64": (4, np.float64), "c8_f32": (8, np.float32), "c4_f32": (4, np.float32)}
@@ -385,7 +383,7 @@ def main():
             times = {k: [] for k in t}
             for _ in range(a.repeat):  # interleaved
                 for k, fn in t.items():
-                    times[k].append(timed(fn, 1))
+                    times[k].append(timed(fn))
             row["ms"] = {k: 1e3 * float(np.median(v)) for k, v in times.items()}
             row["speedup_pass"] = {k: row["ms"]["today_pass"] / row["ms"][f"{k}_pass"] for k in lay}
             row["speedup_pass_gather"] = {k: row["ms"]["today_pass"] / (row["ms"][f"{k}_pass"] +

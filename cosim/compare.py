@@ -74,10 +74,17 @@ def compare_pair(t, a, b, omega=None):
     return out
 
 
+def _window(scene, result, solver=None):
+    """(start, end, the samples inside) of the comparison window of the valid
+    part: that of every solver, or of `solver` alone."""
+    w0, w1 = analysis_window(scene, valid_end(result, solver))
+    t = result.time
+    return w0, w1, (t >= w0) & (t <= w1)
+
+
 def compare_run(scene, result, probes=("eta_095", "eta_099", "eta_100")) -> dict:
     t = result.time
-    w0, w1 = analysis_window(scene, valid_end(result))
-    sel = (t >= w0) & (t <= w1)
+    w0, w1, sel = _window(scene, result)
     omega = forcing_omega(scene)
     solvers = [s for s in scene.run.solvers if f"{s}.{probes[0]}" in result.columns]
     ramp_end = scene.motion.ramp_start + scene.motion.ramp_duration
@@ -103,10 +110,9 @@ def compare_run(scene, result, probes=("eta_095", "eta_099", "eta_100")) -> dict
 
 def _alone(scene, result, solver, probes, omega) -> dict:
     """One solver's statistics over the window of its own valid part."""
-    t = result.time
-    w0, w1 = analysis_window(scene, valid_end(result, solver))
-    sel = (t >= w0) & (t <= w1)
+    w0, w1, sel = _window(scene, result, solver)
     out = {"window_s": [w0, w1], "probes": {}}
     if sel.sum() >= 2:
-        out["probes"] = {p: signal_stats(t[sel], result.signal(f"{solver}.{p}")[sel], omega) for p in probes}
+        ts = result.time[sel]
+        out["probes"] = {p: signal_stats(ts, result.signal(f"{solver}.{p}")[sel], omega) for p in probes}
     return out

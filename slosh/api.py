@@ -62,22 +62,30 @@ class Run:
         (``"probes"``) and the pair's amplitude ratio, phase and RMS
         difference (``"pairs"``); with a ship, the roll statistics (``"ship"``).
         The same dict as comparison.json (docs/running.md).
-    flags : list of cosim.master.Flag
-        each solver that left its range: ``.solver``, ``.time`` [s], ``.reason``, ``.action``.
-    completed : bool
-        the run reached its end time.
-    message : str
     files : dict
         what was written (empty without `out`).
+    result : cosim.master.RunResult
+        the master's record of the run (rows, flags, where it was resumed).
     """
     scene: object
     signals: np.ndarray
     comparison: dict
-    flags: list
-    completed: bool
-    message: str
     files: dict
-    _result: object
+    result: object
+
+    @property
+    def flags(self) -> list:
+        """Each solver that left its range (cosim.master.Flag: ``.solver``, ``.time`` [s], ``.reason``, ``.action``)."""
+        return list(self.result.flags)
+
+    @property
+    def completed(self) -> bool:
+        """The run reached its end time."""
+        return self.result.completed
+
+    @property
+    def message(self) -> str:
+        return self.result.message
 
     def plot(self, out_dir) -> list:
         """Draw probes.png, motion.png and loads.png into out_dir; returns their paths."""
@@ -85,7 +93,7 @@ class Run:
 
         out = Path(out_dir)
         out.mkdir(parents=True, exist_ok=True)
-        return plot_run(self.scene, self._result, out)
+        return plot_run(self.scene, self.result, out)
 
 
 def _records(columns, values) -> np.ndarray:
@@ -126,8 +134,7 @@ def run(scene, solvers=None, t_end=None, out=None, resume=False, should_stop=Non
         raise ValueError("resume: needs the out folder of the interrupted run")
     res = run_scene(scene, out, resume=resume, should_stop=should_stop)
     r = res["result"]
-    return Run(scene, _records(r.columns, r.rows), res["report"], list(r.flags), r.completed, r.message,
-               res["files"], r)
+    return Run(scene, _records(r.columns, r.rows), res["report"], res["files"], r)
 
 
 def rao(scene, omega_ratio, direction="up", solver="modal", periods=300, window=5, tol=None, start=None,

@@ -144,7 +144,7 @@ def cmd_run(args):
     t0 = time.perf_counter()
     with StopRequest() as stop:
         res = run(scene, out=out, resume=args.resume, should_stop=stop.requested)
-    r = res._result
+    r = res.result
     resumed = "" if r.resumed_at is None else f" (resumed at t = {r.resumed_at:.6g} s)"
     print(f"{scene.name}: {'completed' if r.completed else 'STOPPED'} at t = {r.time[-1]:.6g} s "
           f"in {time.perf_counter() - t0:.1f} s wall{resumed}")
