@@ -72,6 +72,7 @@ def run_pysph(py: Path, resolution: int, alpha: float, threads: int, out: Path, 
 def profile_sph_core(resolution: int, alpha: float, steps: int = 100) -> dict:
     """Seconds per kernel over `steps` RK4 steps, timed around each call from
     Python (module globals wrapped; the kernels themselves are unchanged)."""
+    import sph_core.blocks as blocks
     import sph_core.integrator as integ
     import sph_core.neighbours as nbrs
     import sph_core.solver as sol
@@ -91,7 +92,7 @@ def profile_sph_core(resolution: int, alpha: float, steps: int = 100) -> dict:
 
     targets = [(sol, n) for n in ("_load_fluid", "update_ghosts", "renormalize", "body_force", "fluid_rhs",
                                    "add_wall_guard", "_check_state", "stable_step", "power", "reflect_into_tank")]
-    targets += [(nbrs, n) for n in ("build_cells", "count_candidates", "fill_neighbours")]
+    targets += [(nbrs, n) for n in ("build_cells",)] + [(blocks, n) for n in ("gather", "pair_up")]
     targets += [(integ, n) for n in ("_combine", "_finish")]
     saved = [(m, n, getattr(m, n)) for m, n in targets]
     s = sol.SPHSolver(mm_sph_config(resolution, alpha))

@@ -17,13 +17,17 @@ from sph_core import SPHConfig, SPHSolver
 
 
 def array_bytes(obj, seen=None) -> int:
-    """Bytes of the numpy arrays reachable from obj's attributes (one level of helpers)."""
+    """Bytes of the numpy arrays reachable from obj's attributes and its sph_core
+    helpers' (a view counts as the array it views, once)."""
     seen = set() if seen is None else seen
     total = 0
     for v in vars(obj).values():
-        if isinstance(v, np.ndarray) and id(v) not in seen:
-            seen.add(id(v))
-            total += v.nbytes
+        if isinstance(v, np.ndarray):
+            while isinstance(v.base, np.ndarray):
+                v = v.base
+            if id(v) not in seen:
+                seen.add(id(v))
+                total += v.nbytes
         elif hasattr(v, "__dict__") and not isinstance(v, type) and type(v).__module__.startswith("sph_core"):
             total += array_bytes(v, seen)
     return total

@@ -39,6 +39,7 @@ Lobovsky dam break pushed a particle through the end wall at its impact.
 import numba as nb
 import numpy as np
 
+from sph_core.blocks import BLOCK, FLUID, GX, GY, P, PW, R, U, V, VOL, X, Y, row_run, rows_within
 from sph_core.eos import density
 
 DRY = 0.05            # mirror points with a fluid fraction below 5% are dry
@@ -69,42 +70,59 @@ def _limit(value, lo, hi):
     return min(max(value, lo - spread), hi + spread)
 
 
-@nb.njit(cache=True, parallel=True)
-def update_ghosts(nf, mx, my, flip_x, flip_y, kappa, start, end, nbr, wij, X, Y, U, V, R, P, VOL,
-                  GX, GY, fxw, fyw, rho0, c0, PW):
-    """Set R, P, U, V, GX, GY (grad rho) and PW (pressure weight) of the ghosts
-    (indices nf + k) from their mirror points; kappa is the kernel mass inside the tank at each mirror point,
-    (fxw, fyw) the body force at the wall point. MLS moments in scalars: no
-    allocation per ghost."""
-    ng = mx.size
-    for k in nb.prange(ng):
+@nb.njit(**BLOCK)
+def update_ghosts(C, start, x0, y0, hx, hy, ncx, ncy, eps, w0, nf, mx, my, flip_x, flip_y, kappa, F,
+                  fxw, fyw, rho0, c0):
+    """Set rows R, P, U, V, GX, GY (grad rho) and PW (pressure weight) of F for
+    the ghosts (indices nf + k) from their mirror points (mx, my), whose
+    fluid neighbours are read from the cell blocks (sph_core.blocks: C ..
+    eps, the state rows loaded; row FLUID masks the walls out; w0 =
+    blocks.value_factor(eps)); kappa is the kernel mass inside the tank at
+    each mirror point, (fxw, fyw) the body force at the wall point. MLS
+    moments in scalars: no allocation per ghost. Returns the candidates evaluated."""
+    inv_eps = 1.0 / eps
+    r2max = 4.0 * eps * eps
+    evaluated = 0
+    for k in nb.prange(mx.size):
+        xm, ym = mx[k], my[k]
         a00 = a01 = a02 = a11 = a12 = a22 = 0.0
         bp0 = bp1 = bp2 = bu0 = bu1 = bu2 = bv0 = bv1 = bv2 = 0.0
         p_lo = u_lo = v_lo = np.inf
         p_hi = u_hi = v_hi = -np.inf
-        for m in range(start[k], end[k]):
-            j = nbr[m]
-            p_lo, p_hi = min(p_lo, P[j]), max(p_hi, P[j])
-            u_lo, u_hi = min(u_lo, U[j]), max(u_hi, U[j])
-            v_lo, v_hi = min(v_lo, V[j]), max(v_hi, V[j])
-            wv = wij[m] * VOL[j]
-            dx = X[j] - mx[k]
-            dy = Y[j] - my[k]
-            a00 += wv
-            a01 += wv * dx
-            a02 += wv * dy
-            a11 += wv * dx * dx
-            a12 += wv * dx * dy
-            a22 += wv * dy * dy
-            bp0 += wv * P[j]
-            bp1 += wv * P[j] * dx
-            bp2 += wv * P[j] * dy
-            bu0 += wv * U[j]
-            bu1 += wv * U[j] * dx
-            bu2 += wv * U[j] * dy
-            bv0 += wv * V[j]
-            bv1 += wv * V[j] * dx
-            bv2 += wv * V[j] * dy
+        top, bottom = rows_within(ym, eps, y0, hy, ncy)
+        for row in range(top, bottom + 1):
+            lo, hi = row_run(row, xm, ym, eps, start, x0, y0, hx, hy, ncx)
+            Xj, Yj, Uj, Vj, Pj = C[X, lo:hi], C[Y, lo:hi], C[U, lo:hi], C[V, lo:hi], C[P, lo:hi]
+            VOLj, FLj = C[VOL, lo:hi], C[FLUID, lo:hi]
+            evaluated += hi - lo
+            for s in range(hi - lo):  # views from 0: contiguous vector loads
+                dx = Xj[s] - xm
+                dy = Yj[s] - ym
+                rq = np.sqrt(dx * dx + dy * dy) * inv_eps
+                q = max(0.0, 1.0 - 0.5 * rq)
+                wv = w0 * q * q * q * q * (2.0 * rq + 1.0) * VOLj[s] * FLj[s]  # W V_j of fluid, zero beyond 2 eps
+                a00 += wv
+                a01 += wv * dx
+                a02 += wv * dy
+                a11 += wv * dx * dx
+                a12 += wv * dx * dy
+                a22 += wv * dy * dy
+                bp0 += wv * Pj[s]
+                bp1 += wv * Pj[s] * dx
+                bp2 += wv * Pj[s] * dy
+                bu0 += wv * Uj[s]
+                bu1 += wv * Uj[s] * dx
+                bu2 += wv * Uj[s] * dy
+                bv0 += wv * Vj[s]
+                bv1 += wv * Vj[s] * dx
+                bv2 += wv * Vj[s] * dy
+            for s in range(hi - lo):  # the range of the fluid neighbours: LLVM vectorizes no min/max of numba's
+                dx = Xj[s] - xm
+                dy = Yj[s] - ym
+                near = FLj[s] > 0.0 and dx * dx + dy * dy < r2max
+                p_lo, p_hi = min(p_lo, Pj[s] if near else np.inf), max(p_hi, Pj[s] if near else -np.inf)
+                u_lo, u_hi = min(u_lo, Uj[s] if near else np.inf), max(u_hi, Uj[s] if near else -np.inf)
+                v_lo, v_hi = min(v_lo, Vj[s] if near else np.inf), max(v_hi, Vj[s] if near else -np.inf)
         pm = 0.0
         dpx = 0.0
         dpy = 0.0
@@ -125,17 +143,18 @@ def update_ghosts(nf, mx, my, flip_x, flip_y, kappa, start, end, nbr, wij, X, Y,
             um = _limit(um, u_lo, u_hi)
             vm = _limit(vm, v_lo, v_hi)
         i = nf + k
-        PW[i] = min(1.0, max(0.0, (fraction - WET_FROM) / (WET_FULL - WET_FROM))) if flip_x[k] else 1.0
+        F[PW, i] = min(1.0, max(0.0, (fraction - WET_FROM) / (WET_FULL - WET_FROM))) if flip_x[k] else 1.0
         fx = fxw[k]
         fy = fyw[k]
         pm = max(pm, 0.0)  # no tension from extrapolation above the free surface
         rho_m = density(pm, rho0, c0)
-        P[i] = pm + rho_m * (fx * (X[i] - mx[k]) + fy * (Y[i] - my[k]))
-        R[i] = density(P[i], rho0, c0)
-        U[i] = -um if flip_x[k] else um
-        V[i] = -vm if flip_y[k] else vm
-        GX[i] = (rho_m * fx if flip_x[k] else dpx) / (c0 * c0)
-        GY[i] = (rho_m * fy if flip_y[k] else dpy) / (c0 * c0)
+        F[P, i] = pm + rho_m * (fx * (F[X, i] - xm) + fy * (F[Y, i] - ym))
+        F[R, i] = density(F[P, i], rho0, c0)
+        F[U, i] = -um if flip_x[k] else um
+        F[V, i] = -vm if flip_y[k] else vm
+        F[GX, i] = (rho_m * fx if flip_x[k] else dpx) / (c0 * c0)
+        F[GY, i] = (rho_m * fy if flip_y[k] else dpy) / (c0 * c0)
+    return evaluated
 
 
 WALL_GUARD_RANGE = 0.25   # of dx: the guard acts closer to a wall than dx/4 (still water sits at dx/2)

@@ -6,59 +6,83 @@
   psi_ij = 2 (rho_j - rho_i) r_ji/|r_ji|^2 - (<grad rho>_i + <grad rho>_j)   (density diffusion)
   pi_ij = (u_j - u_i).r_ji/|r_ji|^2                                           (artificial viscosity)
 
-with r_ji = r_j - r_i and the sums over fluid and ghost neighbours."""
+with r_ji = r_j - r_i and the sums over fluid and wall neighbours, as SIMD
+blocks over the cells (sph_core.blocks)."""
 
 import numba as nb
 import numpy as np
 
+from sph_core.blocks import BLOCK, GX, GY, P, PW, R, TINY, U, V, VOL, X, Y, add3, pair_run, rows_within
 from sph_core.diffusion import psi_dot_grad
 from sph_core.shifting import LAMBDA_NEAR
 from sph_core.viscosity import pi_ij
 
+APPROACH = 0.01  # of c0: a wall particle approached at this speed resists with its full pressure
 
-@nb.njit(cache=True, parallel=True)
-def fluid_rhs(nf, start, end, nbr, gx, gy, X, Y, U, V, R, P, VOL, GX, GY, FX, FY,
-              delta, eps, c0, alpha, rho0, drho, du, dv, PW, tic, LAM):
-    """Fill drho, du, dv of the fluid particles i < nf; FX, FY is the body force;
-    PW weights the pair pressure of each neighbour (1 for fluid and mirror
-    images, the wetness of a fixed ghost's mirror point, boundary.py), raised
-    smoothly to 1 for a ghost that particle i approaches faster than 0.01 c0
-    (walls resist impacts in full). With `tic`, tensile instability control
-    (sph_core.shifting): p_j - p_i where p_i < 0 inside the liquid (LAM = lambda)."""
+
+@nb.njit(cache=True, inline="always")
+def _pair_terms(rx, ry, ux, uy, drho, sgx, sgy, ppi, pw, vol, ri, kd, kv, g0, inv_eps, inv_approach):
+    """The terms of pair ij in D rho_i/Dt and in rho_i D u_i/Dt (less the body
+    force), for r_ji = (rx, ry), u_j - u_i = (ux, uy), drho = rho_j - rho_i,
+    (sgx, sgy) = <grad rho>_i + <grad rho>_j, ppi the pair pressure p_j +- p_i,
+    pw the pressure weight of j: the kernel gradient from the Wendland C2
+    kernel, zero beyond the support and for j = i."""
+    r2 = rx * rx + ry * ry + TINY
+    inv_r = 1.0 / np.sqrt(r2)
+    inv_r2 = inv_r * inv_r
+    q = max(0.0, 1.0 - 0.5 * r2 * inv_r * inv_eps)
+    d = g0 * q * q * q * vol  # (dW/dr)/r V_j
+    wx = -d * rx              # grad_i W_ij V_j
+    wy = -d * ry
+    continuity = -ri * (ux * wx + uy * wy) + kd * psi_dot_grad(drho, rx, ry, inv_r2, sgx, sgy, wx, wy)
+    approach = min(1.0, max(0.0, -(ux * rx + uy * ry) * inv_r * inv_approach))
+    f = kv * pi_ij(ux, uy, rx, ry, inv_r2) - ppi * (pw + (1.0 - pw) * approach)
+    return continuity, f * wx, f * wy
+
+
+@nb.njit(cache=True, inline="always")
+def _own(a, C, LAM, order, tic):
+    """x, y, u, v, rho, <grad rho> and the pair-pressure sign times p of the particle in slot a."""
+    p = C[P, a]
+    sp = -p if tic and p < 0.0 and LAM[order[a]] >= LAMBDA_NEAR else p
+    return C[X, a], C[Y, a], C[U, a], C[V, a], C[R, a], C[GX, a], C[GY, a], sp
+
+
+@nb.njit(**BLOCK)
+def fluid_rhs(C, order, A, B, start, x0, y0, hx, hy, ncx, ncy, eps, g0, FX, FY,
+              delta, c0, alpha, rho0, drho, du, dv, tic, LAM):
+    """Fill drho, du, dv of the fluid particles from the cell blocks
+    (sph_core.blocks: C .. eps, every row of C loaded; g0 =
+    blocks.gradient_factor(eps)), the two particles of a pair A[k], B[k] in
+    one pass; FX, FY is the body force. Row PW of C weights the pair
+    pressure of each neighbour (1 for fluid and mirror images, the wetness of
+    a fixed ghost's mirror point, boundary.py), raised smoothly to 1 for a
+    wall particle that i approaches faster than APPROACH c0 (walls resist
+    impacts in full; the raise is 0 for PW = 1). With `tic`, tensile
+    instability control (sph_core.shifting): p_j - p_i where p_i < 0 inside
+    the liquid (LAM = lambda)."""
+    inv_eps = 1.0 / eps
+    inv_approach = 1.0 / (APPROACH * c0)
     kd = delta * eps * c0
     kv = alpha * eps * c0 * rho0
-    for i in nb.prange(nf):
-        div = 0.0
-        dif = 0.0
-        px = 0.0
-        py = 0.0
-        qx = 0.0
-        qy = 0.0
-        pi_sign = -1.0 if tic and P[i] < 0.0 and LAM[i] >= LAMBDA_NEAR else 1.0
-        for k in range(start[i], end[i]):
-            j = nbr[k]
-            if j == i:
-                continue
-            rx = X[j] - X[i]
-            ry = Y[j] - Y[i]
-            r2 = rx * rx + ry * ry
-            inv_r2 = 1.0 / r2
-            wx = gx[k] * VOL[j]
-            wy = gy[k] * VOL[j]
-            ux = U[j] - U[i]
-            uy = V[j] - V[i]
-            div += ux * wx + uy * wy
-            dif += psi_dot_grad(R[j] - R[i], rx, ry, inv_r2, GX[i] + GX[j], GY[i] + GY[j], wx, wy)
-            pw = PW[j]
-            if pw < 1.0:  # a ghost that i approaches resists with up to its full pressure
-                approach = -(ux * rx + uy * ry) / (np.sqrt(r2) * 0.01 * c0)
-                pw += (1.0 - pw) * min(1.0, max(0.0, approach))
-            pij = (pi_sign * P[i] + P[j]) * pw
-            px += pij * wx
-            py += pij * wy
-            vis = pi_ij(ux, uy, rx, ry, inv_r2)
-            qx += vis * wx
-            qy += vis * wy
-        drho[i] = -R[i] * div + kd * dif
-        du[i] = (-px + kv * qx) / R[i] + FX[i]
-        dv[i] = (-py + kv * qy) / R[i] + FY[i]
+    for k in nb.prange(A.size):
+        a, b = A[k], B[k]
+        xa, ya, ua, va, ra, gxa, gya, spa = _own(a, C, LAM, order, tic)
+        xb, yb, ub, vb, rb, gxb, gyb, spb = _own(b, C, LAM, order, tic)
+        sa = sb = (0.0, 0.0, 0.0)  # D rho/Dt and rho D u/Dt less the body force, of a and of b
+        top = rows_within(min(ya, yb), eps, y0, hy, ncy)[0]
+        bottom = rows_within(max(ya, yb), eps, y0, hy, ncy)[1]
+        for row in range(top, bottom + 1):
+            lo, hi = pair_run(row, xa, ya, xb, yb, eps, start, x0, y0, hx, hy, ncx)
+            Xj, Yj, Uj, Vj, Rj, Pj = C[X, lo:hi], C[Y, lo:hi], C[U, lo:hi], C[V, lo:hi], C[R, lo:hi], C[P, lo:hi]
+            VOLj, GXj, GYj, PWj = C[VOL, lo:hi], C[GX, lo:hi], C[GY, lo:hi], C[PW, lo:hi]
+            for s in range(hi - lo):  # views from 0: contiguous vector loads
+                sa = add3(sa, _pair_terms(Xj[s] - xa, Yj[s] - ya, Uj[s] - ua, Vj[s] - va, Rj[s] - ra, gxa + GXj[s],
+                                          gya + GYj[s], spa + Pj[s], PWj[s], VOLj[s], ra, kd, kv, g0, inv_eps,
+                                          inv_approach))
+                sb = add3(sb, _pair_terms(Xj[s] - xb, Yj[s] - yb, Uj[s] - ub, Vj[s] - vb, Rj[s] - rb, gxb + GXj[s],
+                                          gyb + GYj[s], spb + Pj[s], PWj[s], VOLj[s], rb, kd, kv, g0, inv_eps,
+                                          inv_approach))
+        i, j = order[a], order[b]
+        drho[i], du[i], dv[i] = sa[0], sa[1] / ra + FX[i], sa[2] / ra + FY[i]
+        drho[j], du[j], dv[j] = sb[0], sb[1] / rb + FX[j], sb[2] / rb + FY[j]

@@ -10,41 +10,61 @@ free-surface indicator of Marrone et al. (2010): ~1 inside, small at the surface
 import numba as nb
 import numpy as np
 
+from sph_core.blocks import BLOCK, GX, GY, R, VOL, X, Y, add6, pair_run, rows_within
+
 SINGULAR = 0.05  # |det M| below this: no renormalization (isolated particles, splashes)
 
 
-@nb.njit(cache=True, parallel=True)
-def renormalize(nf, start, end, nbr, gx, gy, X, Y, R, VOL, GX, GY, LAM, L11, L12, L21, L22):
-    """Fill GX, GY (<grad rho>) and LAM (lambda) for the fluid particles i < nf,
-    and keep L_i (L11.. L22) for the free-surface normal."""
-    for i in nb.prange(nf):
-        m11 = 0.0
-        m12 = 0.0
-        m21 = 0.0
-        m22 = 0.0
-        sx = 0.0
-        sy = 0.0
-        for k in range(start[i], end[i]):
-            j = nbr[k]
-            rx = X[j] - X[i]
-            ry = Y[j] - Y[i]
-            vx = gx[k] * VOL[j]
-            vy = gy[k] * VOL[j]
-            m11 += vx * rx
-            m12 += vx * ry
-            m21 += vy * rx
-            m22 += vy * ry
-            dr = R[j] - R[i]
-            sx += dr * vx
-            sy += dr * vy
-        det = m11 * m22 - m12 * m21
-        if abs(det) > SINGULAR:
-            a11, a12, a21, a22 = m22 / det, -m12 / det, -m21 / det, m11 / det
-        else:
-            a11, a12, a21, a22 = 1.0, 0.0, 0.0, 1.0
-        L11[i], L12[i], L21[i], L22[i] = a11, a12, a21, a22
-        GX[i] = a11 * sx + a12 * sy
-        GY[i] = a21 * sx + a22 * sy
-        # smallest eigenvalue of the symmetric part of M
-        s12 = 0.5 * (m12 + m21)
-        LAM[i] = 0.5 * (m11 + m22) - np.sqrt(0.25 * (m11 - m22) ** 2 + s12 * s12)
+@nb.njit(cache=True, inline="always")
+def _pair_terms(rx, ry, drho, vol, g0, inv_eps):
+    """The terms of M_i (m11, m12, m21, m22) and of sum (rho_j - rho_i) grad_i W_ij V_j
+    for r_ji = (rx, ry): (dW/dr)/r V_j from the Wendland C2 kernel, zero beyond the support."""
+    q = max(0.0, 1.0 - 0.5 * np.sqrt(rx * rx + ry * ry) * inv_eps)
+    d = g0 * q * q * q * vol
+    vx = -d * rx  # grad_i W_ij V_j
+    vy = -d * ry
+    return vx * rx, vx * ry, vy * rx, vy * ry, drho * vx, drho * vy
+
+
+@nb.njit(cache=True, inline="always")
+def _finish(i, sums, F, LAM, L11, L12, L21, L22):
+    """L_i, <grad rho>_i and lambda_i from the sums (m11, m12, m21, m22, sx, sy) of particle i."""
+    m11, m12, m21, m22, sx, sy = sums
+    det = m11 * m22 - m12 * m21
+    if abs(det) > SINGULAR:
+        a11, a12, a21, a22 = m22 / det, -m12 / det, -m21 / det, m11 / det
+    else:
+        a11, a12, a21, a22 = 1.0, 0.0, 0.0, 1.0
+    L11[i], L12[i], L21[i], L22[i] = a11, a12, a21, a22
+    F[GX, i] = a11 * sx + a12 * sy
+    F[GY, i] = a21 * sx + a22 * sy
+    s12 = 0.5 * (m12 + m21)  # smallest eigenvalue of the symmetric part of M
+    LAM[i] = 0.5 * (m11 + m22) - np.sqrt(0.25 * (m11 - m22) ** 2 + s12 * s12)
+
+
+@nb.njit(**BLOCK)
+def renormalize(C, order, A, B, start, x0, y0, hx, hy, ncx, ncy, eps, g0, F, LAM, L11, L12, L21, L22):
+    """Fill F's rows GX, GY (<grad rho>) and LAM (lambda) of the fluid
+    particles and keep L_i (L11.. L22) for the free-surface normal, from the
+    cell blocks (sph_core.blocks: C .. eps; g0 = blocks.gradient_factor(eps)),
+    the two particles of a pair A[k], B[k] in one pass over their candidates.
+    Returns the pair terms evaluated."""
+    inv_eps = 1.0 / eps
+    evaluated = 0
+    for k in nb.prange(A.size):
+        a, b = A[k], B[k]
+        xa, ya, ra = C[X, a], C[Y, a], C[R, a]
+        xb, yb, rb = C[X, b], C[Y, b], C[R, b]
+        sa = sb = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)  # m11, m12, m21, m22 and the density sums of a and of b
+        top = rows_within(min(ya, yb), eps, y0, hy, ncy)[0]
+        bottom = rows_within(max(ya, yb), eps, y0, hy, ncy)[1]
+        for row in range(top, bottom + 1):
+            lo, hi = pair_run(row, xa, ya, xb, yb, eps, start, x0, y0, hx, hy, ncx)
+            Xj, Yj, Rj, Vj = C[X, lo:hi], C[Y, lo:hi], C[R, lo:hi], C[VOL, lo:hi]
+            evaluated += 2 * (hi - lo)
+            for s in range(hi - lo):  # views from 0: contiguous vector loads
+                sa = add6(sa, _pair_terms(Xj[s] - xa, Yj[s] - ya, Rj[s] - ra, Vj[s], g0, inv_eps))
+                sb = add6(sb, _pair_terms(Xj[s] - xb, Yj[s] - yb, Rj[s] - rb, Vj[s], g0, inv_eps))
+        _finish(order[a], sa, F, LAM, L11, L12, L21, L22)
+        _finish(order[b], sb, F, LAM, L11, L12, L21, L22)
+    return evaluated

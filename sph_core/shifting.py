@@ -21,6 +21,7 @@ attraction that clumps particles under negative pressure (sph_core.forces)."""
 import numba as nb
 import numpy as np
 
+from sph_core.blocks import BLOCK, VOL, X, Y, row_run, rows_within
 from sph_core.kernel import w
 
 R_ANTI, N_ANTI = 0.2, 4
@@ -29,32 +30,41 @@ LAMBDA_SPLASH = 0.2   # below: detached particles (free_surface.LAMBDA_SURFACE),
 MAX_SHIFT = 0.05      # of dx per step
 
 
-@nb.njit(cache=True, parallel=True)
-def shift_vectors(nf, start, end, nbr, gx, gy, X, Y, VOL, LAM, L11, L12, L21, L22, eps, dx, cfl, mach,
-                  DRX, DRY):
-    """Fill DRX, DRY [m] with the shift of each fluid particle (list with gradients)."""
-    w_dx = w(dx, eps)
+@nb.njit(**BLOCK)
+def shift_vectors(C, order, A, B, start, x0, y0, hx, hy, ncx, ncy, eps, g0, w0, LAM, L11, L12, L21, L22,
+                  dx, cfl, mach, DRX, DRY):
+    """Fill DRX, DRY [m] with the shift of each fluid particle from the cell
+    blocks (sph_core.blocks: C .. eps; g0 = blocks.gradient_factor(eps), w0 =
+    blocks.value_factor(eps)), one particle of a pair at a time."""
+    inv_eps = 1.0 / eps
+    inv_w_dx = 1.0 / w(dx, eps)
     k0 = cfl * mach * 4.0 * eps * eps
     cap = MAX_SHIFT * dx
-    for i in nb.prange(nf):
-        sx = 0.0
-        sy = 0.0
-        nx = 0.0
-        ny = 0.0
-        for k in range(start[i], end[i]):
-            j = nbr[k]
-            if j == i:
-                continue
-            vx = gx[k] * VOL[j]
-            vy = gy[k] * VOL[j]
-            rx = X[j] - X[i]
-            ry = Y[j] - Y[i]
-            q = w(np.sqrt(rx * rx + ry * ry), eps) / w_dx
-            f = 1.0 + R_ANTI * q ** N_ANTI
-            sx += f * vx
-            sy += f * vy
-            nx += vx
-            ny += vy
+    for k in nb.prange(2 * A.size):
+        a = A[k // 2] if k % 2 == 0 else B[k // 2]
+        if k % 2 == 1 and a == A[k // 2]:  # a particle without a partner
+            continue
+        i = order[a]
+        xi, yi = C[X, a], C[Y, a]
+        sx = sy = nx = ny = 0.0
+        top, bottom = rows_within(yi, eps, y0, hy, ncy)
+        for row in range(top, bottom + 1):
+            lo, hi = row_run(row, xi, yi, eps, start, x0, y0, hx, hy, ncx)
+            Xj, Yj, VOLj = C[X, lo:hi], C[Y, lo:hi], C[VOL, lo:hi]
+            for s in range(hi - lo):  # views from 0: contiguous vector loads
+                rx = Xj[s] - xi
+                ry = Yj[s] - yi
+                rq = np.sqrt(rx * rx + ry * ry) * inv_eps
+                q = max(0.0, 1.0 - 0.5 * rq)
+                d = g0 * q * q * q * VOLj[s]  # (dW/dr)/r V_j, zero beyond the support and for j = i
+                vx = -d * rx                  # grad_i W_ij V_j
+                vy = -d * ry
+                wr = w0 * q * q * q * q * (2.0 * rq + 1.0) * inv_w_dx  # W_ij/W(dx)
+                f = 1.0 + R_ANTI * wr ** N_ANTI
+                sx += f * vx
+                sy += f * vy
+                nx += vx
+                ny += vy
         dxi = -k0 * sx
         dyi = -k0 * sy
         lam = LAM[i]

@@ -1,13 +1,16 @@
 """The delta-SPH solver: state, time stepping with held kinematics, and what a
 co-simulation reads from it (probes, loads, diagnostics, snapshots).
 
-Stage order of one right-hand side: (1) EOS and volumes of the fluid, (2) cell
-list of the fluid, (3) the wall particles: mirror images of the fluid near the
-walls (sph_core.mirror, binned at every stage) or fixed ghosts from their
-mirror points (sph_core.boundary: MLS, free slip, Neumann; their cells sorted
-once), (4) renormalization matrix and <grad rho> (and the images' gradients),
-(5) body force, (6) continuity with density diffusion and momentum with
-viscosity, (7) with fixed ghosts only, the short-range wall guard.
+Stage order of one right-hand side: (1) EOS and volumes of the fluid, (2) the
+mirror images of the fluid near the walls (sph_core.mirror), (3) the cells of
+the fluid and wall particles and their fields gathered in cell order
+(sph_core.blocks), (4) the fixed ghosts from their mirror points
+(sph_core.boundary: MLS, free slip, Neumann), (5) renormalization matrix and
+<grad rho> (and the images' gradients), (6) body force, (7) continuity with
+density diffusion and momentum with viscosity, (8) with fixed ghosts only,
+the short-range wall guard. Every sum over particle pairs runs in SIMD
+blocks over the cells; the probes and gauges interpolate from a list over a
+grid of the fluid alone, binned when they read.
 
 Time stepping: RK4 with the step sized at its start by the state
 (sph_core.timestep), the communication interval divided into equal steps so
@@ -19,6 +22,7 @@ import numba as nb
 import numpy as np
 
 from motion.body_force import body_force
+from sph_core.blocks import FIELDS, GHOST_ROWS, GRADIENT_ROWS, CellBlocks, gradient_factor, value_factor
 from sph_core.boundary import add_wall_guard, update_ghosts
 from sph_core.mirror import image_gradients, make_images, reflect_into_tank
 from sph_core.config import SPHConfig
@@ -121,32 +125,33 @@ class SPHSolver:
             self.src = np.zeros(nf + ng, dtype=np.int64)
             self.FLX, self.FLY = (np.zeros(nf + ng, dtype=np.bool_) for _ in range(2))
             self.FWX, self.FWY = np.zeros(nf + ng), np.zeros(nf + ng)
-            self.wall_grid = CellGrid(*box, ng)                            # images: binned at every stage
         else:
             gx, gy, self.mx, self.my, self.flip_x, self.flip_y, vol_ghost = ghost_particles(cfg, lat)
             self.ng = ng = gx.size
-            self.wall_grid = CellGrid(*box, ng).bin(gx, gy, offset=nf)     # ghosts: fixed in the tank frame
             self.kappa_mirror = kernel_mass_table(self.mx, self.my, cfg.length, cfg.height, cfg.eps)
             self.wall_x, self.wall_y = 0.5 * (gx + self.mx), 0.5 * (gy + self.my)
             self.FXW, self.FYW = np.zeros(ng), np.zeros(ng)
             self._zeros_g = np.zeros(ng)
-            self.nl_mirror = NeighbourList(ng, cfg.eps)
         n = nf + ng
         self.S = np.zeros((5, nf))
         self.S[0], self.S[1], self.S[4] = x, y, rho
         self.D = np.zeros((5, nf))
-        self.X, self.Y = np.zeros(n), np.zeros(n)
-        self.U, self.V, self.R, self.P = (np.zeros(n) for _ in range(4))
-        self.VOL = np.zeros(n)  # m/rho, set at every stage (fixed ghosts: the lattice volume)
+        # particle fields, fluid then walls, as the rows of F (sph_core.blocks): VOL = m/rho, set at every
+        # stage (fixed ghosts: the lattice volume); PW the pressure weight: 1 for fluid and images, mirror
+        # wetness for fixed ghosts
+        self.F = np.zeros((FIELDS, n))
+        self.X, self.Y, self.U, self.V, self.R, self.P, self.VOL, self.GX, self.GY, self.PW, fluid = self.F
+        self.PW[:] = 1.0
+        fluid[:nf] = 1.0
         if not self.mirror:
             self.X[nf:], self.Y[nf:], self.VOL[nf:] = gx, gy, vol_ghost
-        self.GX, self.GY = np.zeros(n), np.zeros(n)
-        self.PW = np.ones(n)  # pressure weight: 1 for fluid and images, mirror wetness for fixed ghosts
         self.FX, self.FY = np.zeros(nf), np.zeros(nf)
         self.LAM, self.L11, self.L12, self.L21, self.L22 = (np.zeros(nf) for _ in range(5))
         self.DRX, self.DRY = np.zeros(nf), np.zeros(nf)  # particle shifts (sph.shifting)
-        self.grid = CellGrid(*box, nf)                                  # fluid: sorted at every stage
-        self.nl_fluid = NeighbourList(nf, cfg.eps, gradients=True)
+        self.grid = CellGrid(*box, nf)     # the fluid, for probes and gauges: binned when they read
+        self.blocks = CellBlocks(*box, n)  # fluid and walls, for the equations: binned at every stage
+        self._binned = False
+        self.g0, self.w0 = gradient_factor(cfg.eps), value_factor(cfg.eps)
         self.probes_x = np.asarray(probes_x, dtype=float)
         self.qx, self.qy, self.kappa, self.n_per_probe = probe_samples(
             self.probes_x, cfg.length, cfg.height, lat.dx_y, cfg.eps)
@@ -168,7 +173,7 @@ class SPHSolver:
         self.dt_last = self.dt
         self.reflections = 0   # uses of the wall safety net
         self.work = 0.0        # [J] work of the body force on the liquid since t = 0
-        self._observed = -1  # step count at which stages (1)-(4) last ran on self.S
+        self._observed = -1  # step count at which stages (1)-(5) last ran on self.S
         self._set_wall_force()
         if cfg.settle > 0.0:
             self.settle(cfg.settle)
@@ -215,29 +220,32 @@ class SPHSolver:
                        c.g, c.with_roll, self.FXW, self.FYW)
 
     def _prepare(self, s):
-        """Stages (1)-(4): fluid EOS, cells, wall particles, renormalization at state s."""
+        """Stages (1)-(5): fluid EOS, wall particles, cells, renormalization at state s."""
         c, nf = self.cfg, self.nf
         _load_fluid(s, self.mass, nf, c.density, self.c0, self.X, self.Y, self.U, self.V, self.R, self.P, self.VOL)
-        self.grid.bin(s[0], s[1])
+        self._binned = False  # the fluid grid (probes, gauges) is binned when they read
         if self.mirror:
-            self.ni = ni = make_images(nf, c.length, c.height, 2.0 * c.eps, self.X, self.Y, self.U, self.V, self.R,
-                                       self.P, self.VOL, self.mass, self.kin, c.axis[0], c.axis[1], c.g,
-                                       c.with_roll, c.density, self.c0, self.src, self.FLX, self.FLY,
-                                       self.FWX, self.FWY)
-            self.wall_grid.bin(self.X[nf:nf + ni], self.Y[nf:nf + ni], offset=nf)
-        else:
-            m = self.nl_mirror.build(self.mx, self.my, self.X, self.Y, self.grid)
-            update_ghosts(nf, self.mx, self.my, self.flip_x, self.flip_y, self.kappa_mirror, m.start, m.end, m.nbr,
-                          m.w, self.X, self.Y, self.U, self.V, self.R, self.P, self.VOL, self.GX, self.GY,
-                          self.FXW, self.FYW, c.density, self.c0, self.PW)
-            self.pairs += m.pairs
-        f = self.nl_fluid.build(self.X[:nf], self.Y[:nf], self.X, self.Y, self.grid, self.wall_grid)
-        renormalize(nf, f.start, f.end, f.nbr, f.gx, f.gy, self.X, self.Y, self.R, self.VOL, self.GX, self.GY,
-                    self.LAM, self.L11, self.L12, self.L21, self.L22)
+            self.ni = make_images(nf, c.length, c.height, 2.0 * c.eps, self.X, self.Y, self.U, self.V, self.R,
+                                  self.P, self.VOL, self.mass, self.kin, c.axis[0], c.axis[1], c.g,
+                                  c.with_roll, c.density, self.c0, self.src, self.FLX, self.FLY, self.FWX, self.FWY)
+        b = self.blocks.load(self.F, nf, self.ni if self.mirror else self.ng)
+        if not self.mirror:
+            self.pairs += update_ghosts(b.C, *b.geometry, self.w0, nf, self.mx, self.my, self.flip_x, self.flip_y,
+                                        self.kappa_mirror, self.F, self.FXW, self.FYW, c.density, self.c0)
+            b.update(self.F, GHOST_ROWS)
+        pairs = renormalize(*b.args, self.g0, self.F, self.LAM, self.L11, self.L12, self.L21, self.L22)
         if self.mirror:
             image_gradients(nf, self.ni, self.src, self.FLX, self.FLY, self.FWX, self.FWY, self.R, self.c0,
                             self.GX, self.GY)
-        self.pairs += 2 * f.pairs
+        b.update(self.F, GRADIENT_ROWS)
+        self.pairs += 2 * pairs  # the equations evaluate as many as the renormalization
+
+    def _fluid_grid(self) -> CellGrid:
+        """The fluid's cells at the current stage (binned once per stage, when first read)."""
+        if not self._binned:
+            self.grid.bin(self.X[:self.nf], self.Y[:self.nf])
+            self._binned = True
+        return self.grid
 
     def _body_force(self, s) -> None:
         """FX, FY: the body force [m/s^2] on the fluid particles of state s (DESIGN section 3)."""
@@ -245,15 +253,13 @@ class SPHSolver:
         body_force(self.kin, s[0], s[1], s[2], s[3], c.axis[0], c.axis[1], c.g, c.with_roll, self.FX, self.FY)
 
     def rhs(self, s, d):
-        """d = dS/dt at state s (stages (1)-(6)); returns the power of the body
+        """d = dS/dt at state s (stages (1)-(8)); returns the power of the body
         force on the liquid [W] (for the energy balance)."""
         c, nf = self.cfg, self.nf
         self._prepare(s)
         self._body_force(s)
-        f = self.nl_fluid
-        fluid_rhs(nf, f.start, f.end, f.nbr, f.gx, f.gy, self.X, self.Y, self.U, self.V, self.R, self.P, self.VOL,
-                  self.GX, self.GY, self.FX, self.FY, c.delta, c.eps, self.c0, c.alpha, c.density,
-                  d[4], d[2], d[3], self.PW, c.shifting, self.LAM)
+        fluid_rhs(*self.blocks.args, self.g0, self.FX, self.FY, c.delta, self.c0, c.alpha, c.density,
+                  d[4], d[2], d[3], c.shifting, self.LAM)
         if not self.mirror:
             add_wall_guard(nf, s[0], s[1], c.length, c.height, self.lattice.dx_y, self.c0, d[2], d[3])
         d[0, :] = s[2]
@@ -282,15 +288,13 @@ class SPHSolver:
 
         def size(k1):
             nonlocal last
-            if self.sx.size:  # stage 1 has just run on the step's start: its pressures are the state's
+            if self.sx.size:  # the first stage has just run on the step's start: its pressures are the state's
                 self._read_gauges(t + done)
             remaining = dt - done
             h_max, u_max = stable_step(self.S, k1, c.eps, self.c0, c.nu_sph, c.cfl)
-            if c.shifting:  # from the lists of the step's start (stage 1)
-                f = self.nl_fluid
-                shift_vectors(self.nf, f.start, f.end, f.nbr, f.gx, f.gy, self.X, self.Y, self.VOL, self.LAM,
-                              self.L11, self.L12, self.L21, self.L22, c.eps, self.lattice.dx_y, c.cfl,
-                              u_max / self.c0, self.DRX, self.DRY)
+            if c.shifting:  # from the cell blocks of the step's start (its first stage)
+                shift_vectors(*self.blocks.args, self.g0, self.w0, self.LAM, self.L11, self.L12, self.L21,
+                              self.L22, self.lattice.dx_y, c.cfl, u_max / self.c0, self.DRX, self.DRY)
             n = max(1, int(np.ceil(remaining / h_max - 1e-9)))
             last = n == 1
             return remaining if last else remaining / n
@@ -347,7 +351,7 @@ class SPHSolver:
 
     # --- observables -----------------------------------------------------
     def _observe(self):
-        """Stages (1)-(4) on the current state, once per state: probes, pressures,
+        """Stages (1)-(5) on the current state, once per state: probes, pressures,
         loads and the free surface share them (S changes only in advance/settle)."""
         if self._observed != self.steps:
             self._prepare(self.S)
@@ -356,7 +360,7 @@ class SPHSolver:
     def elevations(self) -> np.ndarray:
         """eta [m] at the probes given at construction."""
         self._observe()
-        q = self.nl_probe.build(self.qx, self.qy, self.X, self.Y, self.grid)
+        q = self.nl_probe.build(self.qx, self.qy, self.X, self.Y, self._fluid_grid())
         out = np.zeros(self.probes_x.size)
         probe_elevations(q.start, q.end, q.w, q.nbr, self.VOL, self.kappa, self.n_per_probe,
                          self.lattice.dx_y / 4.0, self.cfg.depth, out)
@@ -379,7 +383,7 @@ class SPHSolver:
 
     def _gauges(self, nl, px, py) -> np.ndarray:
         """gauge_pressures at (px, py) on the current stage (positions, pressures, body force)."""
-        q = nl.build(px, py, self.X, self.Y, self.grid)
+        q = nl.build(px, py, self.X, self.Y, self._fluid_grid())
         out = np.zeros(px.size)
         gauge_pressures(px, py, q.start, q.end, q.nbr, q.w, self.X, self.Y, self.P, self.R, self.VOL,
                         self.FX, self.FY, out)
@@ -416,10 +420,8 @@ class SPHSolver:
     def free_surface(self) -> np.ndarray:
         """Free-surface flag of each fluid particle (Marrone et al. 2010)."""
         self._observe()
-        f = self.nl_fluid
         flag = np.zeros(self.nf, dtype=np.bool_)
-        detect_free_surface(self.nf, f.start, f.end, f.nbr, f.gx, f.gy, self.X, self.Y, self.VOL, self.LAM,
-                            self.L11, self.L12, self.L21, self.L22, self.cfg.eps, flag)
+        detect_free_surface(*self.blocks.args, self.LAM, self.L11, self.L12, self.L21, self.L22, flag)
         return flag
 
     def _potential(self) -> float:

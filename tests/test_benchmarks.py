@@ -35,7 +35,7 @@ def test_martin_moyce_case_and_its_error_measure(bench):
 def test_sph_core_profile_accounts_for_the_step(bench):
     prof = bench("pysph_compare").profile_sph_core(6, 0.0, steps=2)
     shares = [k["share"] for k in prof["kernels"].values()]
-    assert {"fill_neighbours", "fluid_rhs", "renormalize", "update_ghosts"} <= set(prof["kernels"])
+    assert {"build_cells", "gather", "fluid_rhs", "renormalize", "update_ghosts"} <= set(prof["kernels"])
     assert prof["kernels"]["fluid_rhs"]["calls_per_step"] == 4  # RK4: four right-hand sides
     assert 0.0 < sum(shares) <= 1.0 and prof["python_and_numpy_share"] == pytest.approx(1.0 - sum(shares))
 
@@ -104,32 +104,14 @@ def test_instruction_count_child_runs_natively(bench, tmp_path, capsys):
     assert info["sph_steps"] >= 1 and info["particles"] > 0
 
 
-def test_cluster_pair_prototype_computes_todays_pass(bench):
-    """benchmarks/cluster_pairs.py: the block kernel's continuity and momentum
-    sums equal sph_core.forces.fluid_rhs on a disturbed lr1 layer (ghost walls,
-    h/dx = 6). Tolerance 2e-6 of each field's largest value: today's pass reads
-    float32 kernel gradients (6e-8 relative a pair, sph_core.neighbours) and du
-    is a small remainder of pressure terms that cancel (measured 3e-7); float32
-    lanes with float32 sums, 1e-3 (measured 1.5e-4). Every fluid pair within the
-    support is counted once: the runs cover the list's pairs and no slot twice."""
-    cp = bench("cluster_pairs")
-    s = cp.stage_state(6)
-    ref = np.zeros((3, s.nf))
-    cp.today(s, ref)
-    for (M, dtype), tol in (((4, np.float64), 2e-6), ((8, np.float32), 1e-3)):
-        lay = cp.ClusterLayout(s, M, dtype)
-        lay.load()
-        lay.rhs()
-        assert max(cp.deviation(lay.scatter(), ref)) < tol
-        assert lay.pairs >= s.nl_fluid.pairs
-        for ci in range(lay.n_fc):
-            slots = np.concatenate([np.arange(lo, hi) for lo, hi in
-                                    zip(lay.rlo[lay.rstart[ci]:lay.rstart[ci + 1]], lay.rhi[lay.rstart[ci]:lay.rstart[ci + 1]])])
-            assert slots.size == np.unique(slots).size
-
-
 def test_fmu_real_time_case_steps_the_sph_fmu(bench, fmus):
     rt = bench("fmu_realtime")
     row = rt.case(Path(fmus["SPHSloshing"]).parent, 4, warm=0.02, span=0.03, step=0.01)
     assert row["particles"] > 0 and row["sph_steps"] > 0
     assert row["real_time_factor"] == pytest.approx(0.03 / row["wall_s"])
+
+
+def test_validation_figures_reads_the_measured_blocks(bench):
+    out = "..MEASURED still water a=1\n.\nMEASURED violent set\n| case | x |\n|---|---|\n| a | 1 |\n.\n3 passed"
+    assert bench("validation_figures").measured_blocks(out) == [
+        "MEASURED still water a=1", "MEASURED violent set\n| case | x |\n|---|---|\n| a | 1 |"]

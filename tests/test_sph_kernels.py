@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 
 from sph_core import SPHConfig, SPHSolver
+from sph_core import blocks as bl
 from sph_core.forces import fluid_rhs
 from sph_core.kernel import dw_dr_over_r, w
-from sph_core.neighbours import CellGrid, NeighbourList
 from sph_core.renormalization import renormalize
 
 
@@ -35,14 +35,28 @@ def block_with_linear_density(n=24, dx=0.01, grad=(3.0, -7.0), rho0=1000.0):
     return x, y, rho, np.full(x.size, dx * dx)
 
 
-def neighbour_sums(x, y, rho, vol, eps):
+def neighbour_sums(x, y, rho, vol, eps, u=None, v=None, p=None):
+    """The cell blocks of a free block of fluid particles (no walls) with the
+    renormalization done: (blocks, fields F, its outputs GX .. L22)."""
     n = x.size
-    grid = CellGrid(-0.1, -0.1, 0.4, 0.4, eps, n).bin(x, y)
-    nl = NeighbourList(n, eps, gradients=True).build(x, y, x, y, grid)
-    out = {k: np.zeros(n) for k in ("GX", "GY", "LAM", "L11", "L12", "L21", "L22")}
-    renormalize(n, nl.start, nl.end, nl.nbr, nl.gx, nl.gy, x, y, rho, vol, out["GX"], out["GY"], out["LAM"],
-                out["L11"], out["L12"], out["L21"], out["L22"])
-    return nl, out
+    F = np.zeros((bl.FIELDS, n))
+    F[bl.X], F[bl.Y], F[bl.R], F[bl.VOL], F[bl.PW], F[bl.FLUID] = x, y, rho, vol, 1.0, 1.0
+    for row, field in ((bl.U, u), (bl.V, v), (bl.P, p)):
+        F[row] = 0.0 if field is None else field
+    b = bl.CellBlocks(-0.1, -0.1, 0.4, 0.4, eps, n).load(F, n, 0)
+    out = {k: np.zeros(n) for k in ("LAM", "L11", "L12", "L21", "L22")}
+    renormalize(*b.args, bl.gradient_factor(eps), F, out["LAM"], out["L11"], out["L12"], out["L21"], out["L22"])
+    b.update(F, bl.GRADIENT_ROWS)
+    out["GX"], out["GY"] = F[bl.GX], F[bl.GY]
+    return b, out
+
+
+def block_rhs(b, eps, c0, alpha, delta=0.1):
+    """drho, du, dv of fluid_rhs on the blocks b (no body force, no tensile control)."""
+    n = b.nf
+    z, drho, du, dv = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
+    fluid_rhs(*b.args, bl.gradient_factor(eps), z, z, delta, c0, alpha, 1000.0, drho, du, dv, False, z)
+    return drho, du, dv
 
 
 def test_renormalized_gradient_is_exact_for_a_linear_field():
@@ -50,7 +64,7 @@ def test_renormalized_gradient_is_exact_for_a_linear_field():
     gradient at every particle with a regular matrix, the block's edges included
     (round-off: 1e-9 relative)."""
     x, y, rho, vol = block_with_linear_density()
-    nl, o = neighbour_sums(x, y, rho, vol, 0.02)
+    _, o = neighbour_sums(x, y, rho, vol, 0.02)
     assert np.allclose(o["GX"], 3.0, rtol=1e-9) and np.allclose(o["GY"], -7.0, rtol=1e-9)
     inner = (x > 0.06) & (x < 0.18) & (y > 0.06) & (y < 0.18)
     corner = (x < 0.015) & (y < 0.015)
@@ -60,24 +74,20 @@ def test_renormalized_gradient_is_exact_for_a_linear_field():
 def test_density_diffusion_vanishes_for_a_linear_density():
     """With u = 0 the continuity equation reduces to the diffusion term, which
     vanishes pair by pair for a linear density with exact gradients (DESIGN
-    section 5): |drho/dt| below 1e-6 of the term's scale delta eps c0 |grad rho|/eps
-    (round-off of the pair gradients, stored in float32, 6e-8 relative each:
-    measured 2.1e-8; the bump below, where the term must act, gives 0.13 of it)."""
+    section 5): |drho/dt| below 1e-10 of the term's scale delta eps c0 |grad rho|/eps
+    (double round-off of terms 2 (rho_j - rho_i)/r^2 ~ 1e3 times the sum:
+    measured 4.7e-12; the bump below, where the term must act, gives 0.13 of it)."""
     x, y, rho, vol = block_with_linear_density()
     eps, c0 = 0.02, 10.0
-    nl, o = neighbour_sums(x, y, rho, vol, eps)
-    n = x.size
-    z = np.zeros(n)
-    drho, du, dv = np.zeros(n), np.zeros(n), np.zeros(n)
-    fluid_rhs(n, nl.start, nl.end, nl.nbr, nl.gx, nl.gy, x, y, z, z, rho, c0**2 * (rho - 1000), vol, o["GX"], o["GY"],
-              z, z, 0.1, eps, c0, 0.0, 1000.0, drho, du, dv, np.ones(n), False, o["LAM"])
+    b, _ = neighbour_sums(x, y, rho, vol, eps, p=c0**2 * (rho - 1000))
+    drho, _, _ = block_rhs(b, eps, c0, 0.0)
     scale = 0.1 * eps * c0 * np.hypot(3.0, 7.0) / eps
-    assert np.abs(drho).max() < 1e-6 * scale
+    print("MEASURED max |drho/dt| / scale:", np.abs(drho).max() / scale)
+    assert np.abs(drho).max() < 1e-10 * scale
     # and it is not zero for a density bump: the term really diffuses
     bump = rho + 5.0 * np.exp(-((x - 0.12) ** 2 + (y - 0.12) ** 2) / 0.02**2)
-    nl, o = neighbour_sums(x, y, bump, vol, eps)
-    fluid_rhs(n, nl.start, nl.end, nl.nbr, nl.gx, nl.gy, x, y, z, z, bump, c0**2 * (bump - 1000), vol, o["GX"], o["GY"],
-              z, z, 0.1, eps, c0, 0.0, 1000.0, drho, du, dv, np.ones(n), False, o["LAM"])
+    b, _ = neighbour_sums(x, y, bump, vol, eps, p=c0**2 * (bump - 1000))
+    drho, _, _ = block_rhs(b, eps, c0, 0.0)
     assert drho[np.argmax(bump)] < -1.0
 
 
@@ -109,31 +119,29 @@ def direct_sums(x, y, u, v, rho, p, vol, eps, delta, c0, alpha, rho0):
 
 
 def test_pair_sums_match_the_direct_double_sum_of_eq_II_1():
-    """renormalize and fluid_rhs over the neighbour lists against the dense
-    double sum over all pairs, on a
-    disordered block with random velocities and densities: within 1e-6 of
-    each field's largest value (the lists' float32 gradients, 6e-8 relative a
-    pair, over ~20 pairs; measured 3e-8). The pair forces cancel: total
-    momentum change below 1e-6 of sum |m du| (measured 3e-17: round-off)."""
+    """renormalize and fluid_rhs on the cell blocks against the dense double
+    sum over all pairs, on a disordered block with random velocities and
+    densities: within 1e-12 of each field's largest value (double round-off,
+    1e-16 a term, over ~100 candidates whose sums partly cancel: measured
+    2-6e-16). The pair forces cancel: total momentum change below 1e-12 of
+    sum |m du| (measured 1e-17: round-off)."""
     x, y, rho, vol = block_with_linear_density()
     n, eps, c0 = x.size, 0.02, 10.0
     rng = np.random.default_rng(3)
     u, v = rng.normal(0.0, 0.1, n), rng.normal(0.0, 0.1, n)
     rho = rho + rng.normal(0.0, 1.0, n)
     p = c0**2 * (rho - 1000.0)
-    nl, o = neighbour_sums(x, y, rho, vol, eps)
-    drho, du, dv, z = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
-    fluid_rhs(n, nl.start, nl.end, nl.nbr, nl.gx, nl.gy, x, y, u, v, rho, p, vol, o["GX"], o["GY"],
-              z, z, 0.1, eps, c0, 0.05, 1000.0, drho, du, dv, np.ones(n), False, o["LAM"])
+    b, o = neighbour_sums(x, y, rho, vol, eps, u, v, p)
+    drho, du, dv = block_rhs(b, eps, c0, 0.05)
     want = direct_sums(x, y, u, v, rho, p, vol, eps, 0.1, c0, 0.05, 1000.0)
     got = (o["GX"], o["GY"], drho, du, dv)
     err = [np.abs(g - w_).max() / np.abs(w_).max() for g, w_ in zip(got, want)]
     m = rho * vol
     net = [abs(np.sum(m * a)) / np.sum(np.abs(m * a)) for a in (du, dv)]
-    print("MEASURED lists against the direct sum (GX, GY, drho, du, dv):", err, "net force:", net)
-    assert max(err) < 1e-6
-    assert abs(np.sum(m * du)) < 1e-6 * np.sum(np.abs(m * du))
-    assert abs(np.sum(m * dv)) < 1e-6 * np.sum(np.abs(m * dv))
+    print("MEASURED blocks against the direct sum (GX, GY, drho, du, dv):", err, "net force:", net)
+    assert max(err) < 1e-12
+    assert abs(np.sum(m * du)) < 1e-12 * np.sum(np.abs(m * du))
+    assert abs(np.sum(m * dv)) < 1e-12 * np.sum(np.abs(m * dv))
 
 
 def test_sums_do_not_depend_on_the_thread_count():
@@ -274,20 +282,20 @@ def test_a_layer_laid_under_a_modal_wave_reads_back_its_surface():
 
 def _ghost_values_and_their_neighbours(s):
     """(mirror-point u, v of each fixed ghost, read back through its free-slip
-    flips, and the fluid indices that each mirror point's fit used)."""
+    flips, and the fluid particles within the support of each mirror point)."""
     s._prepare(s.S)
     g = slice(s.nf, s.nf + s.ng)
     um = np.where(s.flip_x, -s.U[g], s.U[g])
     vm = np.where(s.flip_y, -s.V[g], s.V[g])
-    m = s.nl_mirror
-    return um, vm, [m.nbr[m.start[k]:m.end[k]] for k in range(s.ng)]
+    r2 = (s.S[0][None, :] - s.mx[:, None]) ** 2 + (s.S[1][None, :] - s.my[:, None]) ** 2
+    return um, vm, [np.nonzero(row < 4 * s.cfg.eps**2)[0] for row in r2]
 
 
 def test_ghost_fit_is_exact_for_a_linear_field_and_bounded_in_a_thin_sheet():
     """boundary.update_ghosts: the first-order MLS fit at the mirror points
     reproduces a linear velocity field u = 0.3 + 2 x - y, v = -0.1 + x + 3 y
-    wherever the mirror point is wet (float32 kernel values: 1e-5 of the
-    field's range), so the limiter leaves it alone; in a sheet one particle
+    wherever the mirror point is wet (to 1e-12 of the field's range: double
+    round-off of the 3 x 3 solve; measured 8e-16), so the limiter leaves it alone; in a sheet one particle
     thick with random velocities, where the fit extrapolates, every ghost
     value stays within its neighbours' range widened by OVERSHOOT times it
     (the MLS of a sheet had put ghost pressures at 10x the neighbours' largest
@@ -302,8 +310,8 @@ def test_ghost_fit_is_exact_for_a_linear_field_and_bounded_in_a_thin_sheet():
     full = s.my < cfg.depth - 2 * cfg.eps  # mirror points whose whole support lies below the surface
     assert full.sum() > 20
     span = np.ptp(s.S[2])
-    assert np.allclose(um[full], 0.3 + 2 * s.mx[full] - s.my[full], atol=1e-5 * span)
-    assert np.allclose(vm[full], -0.1 + s.mx[full] + 3 * s.my[full], atol=1e-5 * span)
+    assert np.allclose(um[full], 0.3 + 2 * s.mx[full] - s.my[full], atol=1e-12 * span)
+    assert np.allclose(vm[full], -0.1 + s.mx[full] + 3 * s.my[full], atol=1e-12 * span)
 
     rng = np.random.default_rng(3)
     sheet = s.S[1] < s.lattice.dx_y          # keep the bottom row, lift the rest to the roof's
