@@ -6,9 +6,10 @@ FMUs for 120 s (39 periods), SPH at h/dx = 5. Reports the roll amplitude
 is), the wave height at x/L = 1 over the last 5, and the wall time, against
 the ship alone, A / (b omega) at resonance.
 
-    python benchmarks/antiroll_sph.py [--resolution 5] [--t-end 120]
+    python benchmarks/antiroll_sph.py [--resolution 5] [--t-end 120] [--sound-speed C0] [--amplitudes 1,4]
 
-Writes benchmarks/results/antiroll_sph.json."""
+Writes benchmarks/results/antiroll_sph.json (antiroll_sph_c0_C0.json with a
+sound speed given: sph.sound_speed, 0 being the scene's rule)."""
 
 import argparse
 import math
@@ -27,6 +28,8 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--resolution", type=float, default=5.0)
     ap.add_argument("--t-end", type=float, default=120.0)
+    ap.add_argument("--sound-speed", type=float, default=0.0, help="sph.sound_speed [m/s]; 0: the scene's rule")
+    ap.add_argument("--amplitudes", default="1,4", help="wave moments [N m]")
     args = ap.parse_args()
     from fmus.build import build_fmus
     from cosim.master import cosimulate
@@ -35,11 +38,11 @@ def main():
     rows = []
     with tempfile.TemporaryDirectory() as tmp:
         fmus = build_fmus(tmp, ["ShipRoll", "ModalSloshing", "SPHSloshing"])
-        for amplitude in (1.0, 4.0):
+        for amplitude in (float(a) for a in args.amplitudes.split(",")):
             for solver in ("modal", "sph"):
                 scene = load_scene("antiroll", [f"run.solvers=['{solver}']", f"ship.wave_moment.amplitude={amplitude}",
                                                 f"sph.resolution={args.resolution}", f"run.t_end={args.t_end}",
-                                                "run.checkpoint_interval=0"])
+                                                f"sph.sound_speed={args.sound_speed}", "run.checkpoint_interval=0"])
                 t0 = time.perf_counter()
                 res = cosimulate(scene, fmus, notify=print)
                 wall = time.perf_counter() - t0
@@ -56,7 +59,9 @@ def main():
                 row["reduction"] = 1.0 - row["roll_last5"] / alone
                 rows.append(row)
                 print({k: (round(v, 6) if isinstance(v, float) else v) for k, v in row.items()}, flush=True)
-    write_results("antiroll_sph", {"resolution": args.resolution, "t_end": args.t_end, "rows": rows})
+    name = "antiroll_sph" + (f"_c0_{args.sound_speed:g}" if args.sound_speed > 0.0 else "")
+    write_results(name, {"resolution": args.resolution, "t_end": args.t_end, "sound_speed": args.sound_speed,
+                         "rows": rows})
 
 
 if __name__ == "__main__":

@@ -20,7 +20,13 @@ scalar remainder. LLVM vectorizes the body only with three things, all set
 by BLOCK: error_model="numpy" (numba's default puts a division-by-zero branch
 on every '/'), fastmath's reassociation (of the sums) and loads from views
 that start at 0 (`C[f, lo:hi][s]`: with the index running from lo, numba's
-negative-index wrap makes LLVM build each vector from scalar loads)."""
+negative-index wrap makes LLVM build each vector from scalar loads).
+
+numba's on-disk cache knows a kernel by its own source file only: after an
+edit of an inline function here, the kernels of forces.py, renormalization.py,
+shifting.py, free_surface.py and boundary.py that inline it keep their cached
+code until `sph_core/__pycache__/*.nbi` is removed (an installed release has
+new files, so a user never meets this)."""
 
 import math
 
