@@ -28,8 +28,6 @@ shifting.py, free_surface.py and boundary.py that inline it keep their cached
 code until `sph_core/__pycache__/*.nbi` is removed (an installed release has
 new files, so a user never meets this)."""
 
-import math
-
 import numba as nb
 import numpy as np
 
@@ -47,16 +45,6 @@ LANES = 8                 # doubles in an AVX-512 register (two AVX2 registers)
 TINY = 1e-30              # [m^2] keeps r of the self pair off zero; 1e-22 of a real pair's r^2 and below
 BLOCK = {"cache": True, "parallel": True, "error_model": "numpy",
          "fastmath": {"reassoc", "contract", "nsz"}}  # no nnan/ninf: a non-finite state must stay visible
-
-
-def gradient_factor(eps: float) -> float:
-    """-35/(4 pi eps^4): (dW/dr)/r = factor (1 - q/2)^3 of the Wendland C2 kernel (sph_core.kernel)."""
-    return -35.0 / (4.0 * math.pi * eps ** 4)
-
-
-def value_factor(eps: float) -> float:
-    """7/(4 pi eps^2): W = factor (1 - q/2)^4 (2 q + 1) (sph_core.kernel)."""
-    return 7.0 / (4.0 * math.pi * eps * eps)
 
 
 @nb.njit(cache=True, inline="always")

@@ -77,7 +77,7 @@ def update_ghosts(C, start, x0, y0, hx, hy, ncx, ncy, eps, w0, nf, mx, my, flip_
     the ghosts (indices nf + k) from their mirror points (mx, my), whose
     fluid neighbours are read from the cell blocks (sph_core.blocks: C ..
     eps, the state rows loaded; row FLUID masks the walls out; w0 =
-    blocks.value_factor(eps)); kappa is the kernel mass inside the tank at
+    kernel.value_factor(eps)); kappa is the kernel mass inside the tank at
     each mirror point, (fxw, fyw) the body force at the wall point. MLS
     moments in scalars: no allocation per ghost. Returns the candidates evaluated."""
     inv_eps = 1.0 / eps

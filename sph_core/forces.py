@@ -53,7 +53,7 @@ def fluid_rhs(C, order, A, B, start, x0, y0, hx, hy, ncx, ncy, eps, g0, FX, FY,
               delta, c0, alpha, rho0, drho, du, dv, tic, LAM):
     """Fill drho, du, dv of the fluid particles from the cell blocks
     (sph_core.blocks: C .. eps, every row of C loaded; g0 =
-    blocks.gradient_factor(eps)), the two particles of a pair A[k], B[k] in
+    kernel.gradient_factor(eps)), the two particles of a pair A[k], B[k] in
     one pass; FX, FY is the body force. Row PW of C weights the pair
     pressure of each neighbour (1 for fluid and mirror images, the wetness of
     a fixed ghost's mirror point, boundary.py), raised smoothly to 1 for a

@@ -8,6 +8,17 @@ import math
 import numba as nb
 
 
+def value_factor(eps: float) -> float:
+    """7/(4 pi eps^2): W = factor (1 - q/2)^4 (2 q + 1), the factor that w applies
+    and that the pair blocks (sph_core.blocks) take as an argument."""
+    return 7.0 / (4.0 * math.pi * eps * eps)
+
+
+def gradient_factor(eps: float) -> float:
+    """-35/(4 pi eps^4): (dW/dr)/r = factor (1 - q/2)^3, as dw_dr_over_r, for the pair blocks."""
+    return -35.0 / (4.0 * math.pi * eps ** 4)
+
+
 @nb.njit(cache=True, inline="always")
 def w(r, eps):
     q = r / eps

@@ -46,7 +46,7 @@ def _finish(i, sums, F, LAM, L11, L12, L21, L22):
 def renormalize(C, order, A, B, start, x0, y0, hx, hy, ncx, ncy, eps, g0, F, LAM, L11, L12, L21, L22):
     """Fill F's rows GX, GY (<grad rho>) and LAM (lambda) of the fluid
     particles and keep L_i (L11.. L22) for the free-surface normal, from the
-    cell blocks (sph_core.blocks: C .. eps; g0 = blocks.gradient_factor(eps)),
+    cell blocks (sph_core.blocks: C .. eps; g0 = kernel.gradient_factor(eps)),
     the two particles of a pair A[k], B[k] in one pass over their candidates.
     Returns the pair terms evaluated."""
     inv_eps = 1.0 / eps

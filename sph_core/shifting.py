@@ -34,8 +34,8 @@ MAX_SHIFT = 0.05      # of dx per step
 def shift_vectors(C, order, A, B, start, x0, y0, hx, hy, ncx, ncy, eps, g0, w0, LAM, L11, L12, L21, L22,
                   dx, cfl, mach, DRX, DRY):
     """Fill DRX, DRY [m] with the shift of each fluid particle from the cell
-    blocks (sph_core.blocks: C .. eps; g0 = blocks.gradient_factor(eps), w0 =
-    blocks.value_factor(eps)), one particle of a pair at a time."""
+    blocks (sph_core.blocks: C .. eps; g0 = kernel.gradient_factor(eps), w0 =
+    kernel.value_factor(eps)), one particle of a pair at a time."""
     inv_eps = 1.0 / eps
     inv_w_dx = 1.0 / w(dx, eps)
     k0 = cfl * mach * 4.0 * eps * eps

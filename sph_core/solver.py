@@ -22,13 +22,14 @@ import numba as nb
 import numpy as np
 
 from motion.body_force import body_force
-from sph_core.blocks import FIELDS, GHOST_ROWS, GRADIENT_ROWS, CellBlocks, gradient_factor, value_factor
+from sph_core.blocks import FIELDS, GHOST_ROWS, GRADIENT_ROWS, CellBlocks
 from sph_core.boundary import add_wall_guard, update_ghosts
 from sph_core.mirror import image_gradients, make_images, reflect_into_tank
 from sph_core.config import SPHConfig
 from sph_core.forces import fluid_rhs
 from sph_core.free_surface import detect_free_surface
 from sph_core.integrator import RK4
+from sph_core.kernel import gradient_factor, value_factor
 from sph_core.neighbours import CellGrid, NeighbourList
 from sph_core.particles import fluid_particles, ghost_particles, lattice, wave_particles
 from sph_core.probes import kernel_mass_table, liquid_loads, probe_elevations, probe_samples

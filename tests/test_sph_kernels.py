@@ -7,7 +7,7 @@ import pytest
 from sph_core import SPHConfig, SPHSolver
 from sph_core import blocks as bl
 from sph_core.forces import fluid_rhs
-from sph_core.kernel import dw_dr_over_r, w
+from sph_core.kernel import dw_dr_over_r, gradient_factor, w
 from sph_core.renormalization import renormalize
 
 
@@ -45,7 +45,7 @@ def neighbour_sums(x, y, rho, vol, eps, u=None, v=None, p=None):
         F[row] = 0.0 if field is None else field
     b = bl.CellBlocks(-0.1, -0.1, 0.4, 0.4, eps, n).load(F, n, 0)
     out = {k: np.zeros(n) for k in ("LAM", "L11", "L12", "L21", "L22")}
-    renormalize(*b.args, bl.gradient_factor(eps), F, out["LAM"], out["L11"], out["L12"], out["L21"], out["L22"])
+    renormalize(*b.args, gradient_factor(eps), F, out["LAM"], out["L11"], out["L12"], out["L21"], out["L22"])
     b.update(F, bl.GRADIENT_ROWS)
     out["GX"], out["GY"] = F[bl.GX], F[bl.GY]
     return b, out
@@ -55,7 +55,7 @@ def block_rhs(b, eps, c0, alpha, delta=0.1):
     """drho, du, dv of fluid_rhs on the blocks b (no body force, no tensile control)."""
     n = b.nf
     z, drho, du, dv = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
-    fluid_rhs(*b.args, bl.gradient_factor(eps), z, z, delta, c0, alpha, 1000.0, drho, du, dv, False, z)
+    fluid_rhs(*b.args, gradient_factor(eps), z, z, delta, c0, alpha, 1000.0, drho, du, dv, False, z)
     return drho, du, dv
 
 
