@@ -1,4 +1,5 @@
-"""What the benchmarks share: where results go, and the dam-break case.
+"""What the benchmarks share: where results go, the sloshing state the SPH
+step is timed on, and the dam-break case.
 
 Martin & Moyce (1952) dam break, a = 2.25 in: a column a wide and 2a high at
 the left wall of a tank 8a x 3a, released at t = 0; front x_front(t) in the
@@ -26,6 +27,28 @@ def write_results(name: str, out: dict, quick: bool = False) -> Path:
     path.write_text(json.dumps(out, indent=2))
     print(f"wrote {path}")
     return path
+
+
+def standing_wave_solver(resolution):
+    """An SPHSolver of the lr1 layer (L = 1.175 m, h = 0.06 m) at h/dx =
+    resolution under the linear standing wave of mode 1 at amplitude 0.3 h
+    (the velocities of the potential solution, eta = a cos(kx) sin(w t) at
+    t = 0+, max |u| ~ 0.2 m/s as at resonance): the state the SPH step is
+    timed on. Imports sph_core from sys.path, so a baseline tree placed
+    first is the one built."""
+    import math
+
+    from sph_core import SPHConfig, SPHSolver
+
+    cfg = SPHConfig(length=1.175, height=0.3, depth=0.06, breadth=0.12, resolution=resolution)
+    s = SPHSolver(cfg)
+    h, a = cfg.depth, 0.3 * cfg.depth
+    k = math.pi / cfg.length
+    w = math.sqrt(cfg.g * k * math.tanh(k * h))  # linear dispersion relation
+    x, y = s.S[0], s.S[1]
+    s.S[2] = a * w * np.cosh(k * y) / np.sinh(k * h) * np.sin(k * x)
+    s.S[3] = -a * w * np.sinh(k * y) / np.sinh(k * h) * np.cos(k * x)
+    return s
 
 
 def mm_scale() -> float:

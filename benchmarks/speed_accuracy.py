@@ -8,7 +8,8 @@ Case: lr1 sway at omega/omega_r = 0.9 (non-breaking), 6 s ramp, then
 eta(x/L = 0.95) difference to the reference, over the reference's RMS.
 - modal modes N = 4..64 against N = 128 (comm step 0.005 s, solver step automatic);
 - modal communication step 0.005..0.08 s through the FMUs against DOP853
-  with the exact forcing (N = 32);
+  with the exact forcing (N = 32), with the inputs extrapolated linearly
+  (the default) and held over each step (run.inputs = "hold");
 - SPH h/dx = 5, 10, 20 against h/dx = 20 and against the modal system
   (N = 128), and the observed order from the three;
 - SPH communication step 0.005..0.04 s through the FMUs (h/dx = 5) against 0.005 s;
@@ -121,6 +122,9 @@ def main(quick=False):
         for comm in (0.08, 0.04, 0.02, 0.01, 0.005):
             t, e, w = cosim_series("modal", comm, t_end, fmus)
             add("modal comm step", f"{comm}s", rel_rms(t, e, t_ex, eta_ex, window), w)
+        for comm in (0.08, 0.04, 0.02, 0.01, 0.005):
+            t, e, w = cosim_series("modal", comm, t_end, fmus, ["run.inputs='hold'"])
+            add("modal comm step, held inputs", f"{comm}s", rel_rms(t, e, t_ex, eta_ex, window), w)
         sph_comm = {}
         for comm in ((0.02, 0.005) if quick else (0.04, 0.02, 0.01, 0.005)):
             sph_comm[comm] = cosim_series("sph", comm, t_end, fmus, ["sph.resolution=5"])

@@ -3,13 +3,21 @@ lr1 at A/h = 3 and resonance (or roll 30 deg, `--case roll`), run through
 the solver at each sound speed of `--c0` (0: the default rule), every SPH
 interval sampled: the largest particle Mach, its 99.9th and 99th percentiles
 over the particles, the largest |rho/rho0 - 1| and where it sits (within
-2.5 dx of a wall or not), and the safety-net uses.
+2.5 dx of a wall or not), and the safety-net uses. `--limiter off` runs
+without the ghost fit's limiter (sph_core.boundary.OVERSHOOT set to 1e300
+in a child process with its own numba cache), `both` with and without it.
 
 Writes benchmarks/results/sph_mach.json. Figures only.
-    python benchmarks/sph_mach.py [--case huge|roll] [--resolution 5] [--periods 10] [--c0 0,16,24]"""
+    python benchmarks/sph_mach.py [--case huge|roll] [--resolution 5] [--periods 10] [--c0 0,16,24]
+                                  [--limiter on|off|both]"""
 
 import argparse
+import json
 import math
+import os
+import subprocess
+import sys
+import tempfile
 import time
 
 import numpy as np
@@ -49,19 +57,34 @@ def run(case, resolution, periods, c0):
             "safety_net_uses": s.reflections, "dt_min": s.dt_min, "wall_s": time.perf_counter() - t0}
 
 
+def run_unlimited(case, resolution, periods, c0):
+    """run() without the ghost fit's limiter, in a child process whose numba cache is its own (the
+    kernels read OVERSHOOT when they compile; a shared cache would hand either tree the other's code)."""
+    with tempfile.TemporaryDirectory() as cache:
+        code = (f"import sys; sys.path[:0] = {sys.path[:1] + [os.getcwd()]!r}; import json, sph_mach, "
+                f"sph_core.boundary as b; b.OVERSHOOT = 1e300; "
+                f"print(json.dumps(sph_mach.run({case!r}, {resolution!r}, {periods!r}, {c0!r})))")
+        done = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True,
+                              env=dict(os.environ, NUMBA_CACHE_DIR=cache), cwd=os.path.dirname(__file__) or ".")
+    return json.loads(done.stdout.strip().splitlines()[-1])
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--case", default="huge", choices=("huge", "roll"))
     ap.add_argument("--resolution", type=float, default=5)
     ap.add_argument("--periods", type=float, default=10)
     ap.add_argument("--c0", default="0,16,24", help="sound speeds [m/s], 0: the default rule")
+    ap.add_argument("--limiter", default="on", choices=("on", "off", "both"), help="the ghost fit's limiter")
     args = ap.parse_args(argv)
     out = {"runs": []}
     for c0 in (float(c) for c in args.c0.split(",")):
-        r = run(args.case, args.resolution, args.periods, c0)
-        out["runs"].append(r)
-        print(r, flush=True)
-        write_results("sph_mach", out)
+        for limiter in {"on": ("on",), "off": ("off",), "both": ("off", "on")}[args.limiter]:
+            f = run if limiter == "on" else run_unlimited
+            r = dict(f(args.case, args.resolution, args.periods, c0), limiter=limiter)
+            out["runs"].append(r)
+            print(r, flush=True)
+            write_results("sph_mach", out)
 
 
 if __name__ == "__main__":

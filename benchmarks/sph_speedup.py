@@ -30,20 +30,14 @@ BASELINE = "11c1537"
 RESOLUTIONS = (10, 20, 45)  # h/dx: 1960, 7840, 39690 fluid particles in lr1
 
 CASE = r"""
-import json, math, sys, time
+import json, sys, time
 sys.path.insert(0, sys.argv[1])
+sys.path.append(sys.argv[5])
 import numba, numpy as np
-from sph_core import SPHConfig, SPHSolver
+from common import standing_wave_solver
 res, threads, steps = int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4])
 numba.set_num_threads(threads)
-cfg = SPHConfig(length=1.175, height=0.3, depth=0.06, breadth=0.12, resolution=res)
-s = SPHSolver(cfg)
-h, a = cfg.depth, 0.3 * cfg.depth
-k = math.pi / cfg.length
-w = math.sqrt(cfg.g * k * math.tanh(k * h))
-x, y = s.S[0], s.S[1]
-s.S[2] = a * w * np.cosh(k * y) / np.sinh(k * h) * np.sin(k * x)   # eta = a cos(kx) sin(w t), t = 0+
-s.S[3] = -a * w * np.sinh(k * y) / np.sinh(k * h) * np.cos(k * x)
+s = standing_wave_solver(res)
 kin = np.zeros(9)
 for i in range(5):
     s.advance(i * s.dt, s.dt, kin)
@@ -69,7 +63,8 @@ def baseline_tree(rev: str, into: Path) -> Path:
 
 
 def run_case(tree: Path, res: int, threads: int, steps: int) -> dict:
-    done = subprocess.run([sys.executable, "-c", CASE, str(tree), str(res), str(threads), str(steps)],
+    done = subprocess.run([sys.executable, "-c", CASE, str(tree), str(res), str(threads), str(steps),
+                           str(Path(__file__).resolve().parent)],
                           check=True, capture_output=True, text=True)
     return json.loads(done.stdout.strip().splitlines()[-1])
 

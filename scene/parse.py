@@ -132,14 +132,18 @@ def _wave_moment(ws: Section, omega_n: float):
     return Dof(LARGEST_OF_1000 * hs, wp), SeaSpec("jonswap", hs, wp, gamma, seed, n)
 
 
+SPH_HOLD_STEP, SPH_LINEAR_STEP = 0.005, 0.002  # [s] the longest steps at which the SPH tank takes I_l/I = 0.5
+
+
 def sph_inertia_ratio(inputs: str, comm_step: float) -> float:
     """Largest liquid-to-ship roll inertia ratio I_l/I with the SPH tank at
     which the exchange stays within 5% of the modal tank's roll (measured,
-    benchmarks/ship_coupling.py, docs/ship.md): 0.5 with held inputs, or
-    with linear ones at communication steps up to 0.005 s; 0.1 with linear
-    inputs at longer steps (the extrapolated moment carries the SPH liquid's
-    late inertial reaction: 13-17% off at 0.5 and 0.01 s)."""
-    return 0.5 if inputs == "hold" or comm_step <= 0.005 else 0.1
+    benchmarks/ship_coupling.py, docs/ship.md): 0.5 at communication steps up
+    to 0.005 s with held inputs or up to 0.002 s with linear ones; 0.1 at
+    longer steps (the weakly compressible liquid's late inertial reaction:
+    7-19% off at 0.5 with linear inputs at 0.005 and 0.01 s, 8% with held
+    ones at 0.01 s)."""
+    return 0.5 if comm_step <= (SPH_HOLD_STEP if inputs == "hold" else SPH_LINEAR_STEP) else 0.1
 
 
 def check_ship(ship: ShipSpec, motion: MotionSpec, solvers, tank: Tank, fluid: Fluid,
@@ -170,7 +174,8 @@ def check_ship(ship: ShipSpec, motion: MotionSpec, solvers, tank: Tank, fluid: F
             raise SceneError("ship.roll_inertia", f"= {ship.roll_inertia:g} kg m^2 is below 1/{ratio:g} "
                              f"of the liquid's roll inertia I_l = {i_l:.6g} kg m^2: with the SPH tank the exchange "
                              f"holds up to I_l/I = {ratio:g} at run.inputs = {inputs!r}, run.comm_step = "
-                             f"{comm_step:g} s (0.5 with 'hold' or a step <= 0.005 s; measured, docs/ship.md); "
+                             f"{comm_step:g} s (0.5 at a step <= {SPH_HOLD_STEP:g} s with 'hold', <= {SPH_LINEAR_STEP:g} s "
+                             f"with 'linear'; measured, docs/ship.md); "
                              f"allowed: [{i_l / ratio:.6g}, inf) kg m^2, or the modal tank")
     if solvers:
         c_l = liquid_roll_stiffness(tank.length, tank.breadth, fluid.depth, fluid.density, ship.roll_axis, G)

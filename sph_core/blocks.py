@@ -132,7 +132,9 @@ def gather(F, rows, order, n, C):
 
 class CellBlocks:
     """The cells of a solver's fluid and wall particles together, the array C
-    of their fields in cell order and the pairs of fluid slots (A, B). `load`
+    of their fields in cell order, the pairs of fluid slots (A, B) and the
+    count of fluid slots before each slot (fluid_before: a run lo..hi holds
+    fluid where fluid_before[hi] > fluid_before[lo]). `load`
     bins the nf fluid and nw wall particles of the fields F (FIELDS x n,
     fluid first) and gathers rows of F; `args` is what a block kernel reads
     first (C, the order, the pairs, the cell starts, the geometry, eps)."""
@@ -141,6 +143,7 @@ class CellBlocks:
         self.grid = CellGrid(x0, y0, x1, y1, eps, capacity, hx=CELL_WIDTH * eps, hy=CELL_HEIGHT * eps)
         self.C = np.zeros((FIELDS, capacity))
         self.A, self.B = np.zeros(capacity, dtype=np.int64), np.zeros(capacity, dtype=np.int64)
+        self.fluid_before = np.zeros(capacity + 1, dtype=np.int64)
         self.nf = self.n = self.pairs = 0
 
     def load(self, F, nf, nw):
@@ -148,6 +151,7 @@ class CellBlocks:
         self.nf, self.n = nf, nf + nw
         g = self.grid.bin(F[X, :self.n], F[Y, :self.n])
         self.update(F, STATE_ROWS)
+        np.cumsum(g.order[:self.n] < nf, out=self.fluid_before[1:self.n + 1])
         self.pairs = pair_up(g.order, g.cells, self.n, nf, g.ncx, self.C, g.eps, self.A, self.B)
         return self
 

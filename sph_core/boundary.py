@@ -71,12 +71,13 @@ def _limit(value, lo, hi):
 
 
 @nb.njit(**BLOCK)
-def update_ghosts(C, start, x0, y0, hx, hy, ncx, ncy, eps, w0, nf, mx, my, flip_x, flip_y, kappa, F,
-                  fxw, fyw, rho0, c0):
+def update_ghosts(C, fluid_before, start, x0, y0, hx, hy, ncx, ncy, eps, w0, nf, mx, my, flip_x, flip_y, kappa,
+                  F, fxw, fyw, rho0, c0):
     """Set rows R, P, U, V, GX, GY (grad rho) and PW (pressure weight) of F for
     the ghosts (indices nf + k) from their mirror points (mx, my), whose
-    fluid neighbours are read from the cell blocks (sph_core.blocks: C ..
-    eps, the state rows loaded; row FLUID masks the walls out; w0 =
+    fluid neighbours are read from the cell blocks (sph_core.blocks: C, the
+    count of fluid slots before each slot, the geometry; the state rows
+    loaded; row FLUID masks the walls out, a run of walls only is skipped; w0 =
     kernel.value_factor(eps)); kappa is the kernel mass inside the tank at
     each mirror point, (fxw, fyw) the body force at the wall point. MLS
     moments in scalars: no allocation per ghost. Returns the candidates evaluated."""
@@ -92,6 +93,8 @@ def update_ghosts(C, start, x0, y0, hx, hy, ncx, ncy, eps, w0, nf, mx, my, flip_
         top, bottom = rows_within(ym, eps, y0, hy, ncy)
         for row in range(top, bottom + 1):
             lo, hi = row_run(row, xm, ym, eps, start, x0, y0, hx, hy, ncx)
+            if fluid_before[hi] == fluid_before[lo]:  # walls only (the roof's ghosts, the bottom's first row)
+                continue
             Xj, Yj, Uj, Vj, Pj = C[X, lo:hi], C[Y, lo:hi], C[U, lo:hi], C[V, lo:hi], C[P, lo:hi]
             VOLj, FLj = C[VOL, lo:hi], C[FLUID, lo:hi]
             evaluated += hi - lo

@@ -231,8 +231,8 @@ class SPHSolver:
                                   c.with_roll, c.density, self.c0, self.src, self.FLX, self.FLY, self.FWX, self.FWY)
         b = self.blocks.load(self.F, nf, self.ni if self.mirror else self.ng)
         if not self.mirror:
-            self.pairs += update_ghosts(b.C, *b.geometry, self.w0, nf, self.mx, self.my, self.flip_x, self.flip_y,
-                                        self.kappa_mirror, self.F, self.FXW, self.FYW, c.density, self.c0)
+            self.pairs += update_ghosts(b.C, b.fluid_before, *b.geometry, self.w0, nf, self.mx, self.my, self.flip_x,
+                                        self.flip_y, self.kappa_mirror, self.F, self.FXW, self.FYW, c.density, self.c0)
             b.update(self.F, GHOST_ROWS)
         pairs = renormalize(*b.args, self.g0, self.F, self.LAM, self.L11, self.L12, self.L21, self.L22)
         if self.mirror:

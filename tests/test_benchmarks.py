@@ -115,3 +115,15 @@ def test_validation_figures_reads_the_measured_blocks(bench):
     out = "..MEASURED still water a=1\n.\nMEASURED violent set\n| case | x |\n|---|---|\n| a | 1 |\n.\n3 passed"
     assert bench("validation_figures").measured_blocks(out) == [
         "MEASURED still water a=1", "MEASURED violent set\n| case | x |\n|---|---|\n| a | 1 |"]
+
+
+def test_block_costs_counts_the_candidates_of_the_cell_blocks(bench):
+    """block_costs.case: every candidate set holds the one before it (inside
+    the support <= chord-cut <= widened <= pair runs), the support holds
+    about pi (2 eps/dx)^2 = 50 lattice neighbours (fewer at the walls and the
+    surface of a shallow layer), and the kernels' times are positive."""
+    r = bench("block_costs").case(5, 1, repeats=1)
+    per = r["candidates_per_particle"]
+    assert per["inside"] <= per["chord_cut"] <= per["widened"] <= per["pair_runs"]
+    assert 25.0 < per["inside"] <= 51.0
+    assert all(ms > 0.0 for ms in r["ms_per_stage"].values())

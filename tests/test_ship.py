@@ -184,12 +184,14 @@ def test_the_split_exchange_is_stable_where_the_whole_moment_is_not(ratio, input
 
 
 def test_the_sph_tank_refuses_a_liquid_too_heavy_for_the_exchange():
-    """SPH: I_l/I up to 0.5 with held inputs or a step <= 0.005 s, 0.1 with
-    linear inputs at 0.01 s (docs/ship.md); the modal tank takes any ratio."""
+    """SPH: I_l/I up to 0.5 at steps <= 0.005 s with held inputs or <= 0.002 s
+    with linear ones, 0.1 at longer steps (docs/ship.md); the modal tank takes any ratio."""
     i_l = liquid_roll_inertia(**load_scene("antiroll").liquid)
     sph = ["ship.roll_stiffness=400.0", "run.solvers=['sph']"]
-    for ratio, extra, refused in ((0.2, [], True), (0.09, [], False), (0.4, ["run.inputs='hold'"], False),
-                                  (0.4, ["run.comm_step=0.005"], False), (0.6, ["run.inputs='hold'"], True)):
+    hold = "run.inputs='hold'"
+    for ratio, extra, refused in ((0.2, [], True), (0.09, [], False), (0.4, [hold], True),
+                                  (0.4, [hold, "run.comm_step=0.005"], False), (0.4, ["run.comm_step=0.005"], True),
+                                  (0.4, ["run.comm_step=0.002"], False), (0.6, [hold, "run.comm_step=0.005"], True)):
         sets = [f"ship.roll_inertia={i_l / ratio!r}"] + sph + extra
         if refused:
             with pytest.raises(SceneError, match=r"ship.roll_inertia: .* the exchange holds up to I_l/I = "):
