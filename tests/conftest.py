@@ -37,3 +37,30 @@ def _numba_threads_restored():
     n = numba.get_num_threads()
     yield
     numba.set_num_threads(n)
+
+
+WARM_SPH = """
+import numpy as np
+from sph_core import SPHConfig, SPHSolver
+for walls in ("ghosts", "mirror"):
+    for shifting in (False, True):
+        s = SPHSolver(SPHConfig(length=0.4, height=0.2, depth=0.05, breadth=0.1, resolution=5, walls=walls,
+                                shifting=shifting), [0.2], [(0.1, 0.02)])
+        s.advance(0.0, s.dt, np.zeros(9))
+        s.elevations(), s.sensor_pressures(), s.sensor_peaks(), s.loads(), s.free_surface(), s.pressures(0.1, 0.02)
+"""
+
+
+def pytest_sessionstart(session):
+    """Fill numba's cache with sph_core's kernels in a child process before
+    any test runs, so that the test process, like every process it starts
+    (Dask workers, hosts), runs code loaded from the cache. numba 0.68 makes
+    different code of a parallel fastmath kernel when it compiles it than when
+    it loads it (the cached library is optimized again, numba issue 8085):
+    fluid_rhs's sums then differ in the last bits, and a test that compares a
+    serial run in this process with one in a worker bit for bit would compare
+    two compilations, not two runs."""
+    import subprocess
+    import sys
+
+    subprocess.run([sys.executable, "-c", WARM_SPH], check=True)
