@@ -48,8 +48,8 @@ def main():
     rn(*b.args, s.g0, s.F, s.LAM, s.L11, s.L12, s.L21, s.L22)
     fr(*b.args, s.g0, s.FX, s.FY, c.delta, s.c0, c.alpha, c.density, s.D[4], s.D[2], s.D[3], False, s.LAM)
     sv(*b.args, s.g0, s.w0, s.LAM, s.L11, s.L12, s.L21, s.L22, s.lattice.dx_y, c.cfl, 0.01, s.DRX, s.DRY)
-    ug(b.C, b.fluid_before, *b.geometry, s.w0, s.nf, s.mx, s.my, s.flip_x, s.flip_y, s.kappa_mirror, s.F, s.FXW, s.FYW,
-       c.density, s.c0)
+    ug(b.C, b.fluid_before, *b.geometry, s.w0, s.nf, s.mx, s.my, s.flip_x, s.flip_y, s.kappa_mirror, s.F,
+       s.FXW, s.FYW, c.density, s.c0)
     out = {}
     for name, f in (("renormalize", rn), ("fluid_rhs", fr), ("shift_vectors", sv), ("update_ghosts", ug)):
         asm = "\n".join(f.inspect_asm().values())

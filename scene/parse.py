@@ -174,8 +174,8 @@ def check_ship(ship: ShipSpec, motion: MotionSpec, solvers, tank: Tank, fluid: F
             raise SceneError("ship.roll_inertia", f"= {ship.roll_inertia:g} kg m^2 is below 1/{ratio:g} "
                              f"of the liquid's roll inertia I_l = {i_l:.6g} kg m^2: with the SPH tank the exchange "
                              f"holds up to I_l/I = {ratio:g} at run.inputs = {inputs!r}, run.comm_step = "
-                             f"{comm_step:g} s (0.5 at a step <= {SPH_HOLD_STEP:g} s with 'hold', <= {SPH_LINEAR_STEP:g} s "
-                             f"with 'linear'; measured, docs/ship.md); "
+                             f"{comm_step:g} s (0.5 at a step <= {SPH_HOLD_STEP:g} s with 'hold', "
+                             f"<= {SPH_LINEAR_STEP:g} s with 'linear'; measured, docs/ship.md); "
                              f"allowed: [{i_l / ratio:.6g}, inf) kg m^2, or the modal tank")
     if solvers:
         c_l = liquid_roll_stiffness(tank.length, tank.breadth, fluid.depth, fluid.density, ship.roll_axis, G)
