@@ -123,16 +123,16 @@ class ShipPeriods:
     `trace` (n_probes + 1, n) holds the same values after each of the
     period's n communication steps."""
 
-    def __init__(self, scene, omega: float, probes_x, state0=None):
-        warm = state0 is not None
-        if warm and "sph" in scene.run.solvers:  # a warm SPH state needs no settling
+    def __init__(self, scene, omega: float, probes_x, state0=None, resume=None):
+        self.warm = bool(resume["warm"]) if resume is not None else state0 is not None
+        if (self.warm or resume is not None) and "sph" in scene.run.solvers:  # a warm SPH state needs no settling
             scene = replace(scene, sph=replace(scene.sph, settle=0.0))
-        self.loop = ShipLoop(scene, roll_ship(scene, omega, warm), probes_x)
-        if warm:
-            self.loop.restore(state0)
+        self.loop = ShipLoop(scene, roll_ship(scene, omega, self.warm), probes_x)
+        if resume is not None or state0 is not None:  # checkpoint(), or the previous point's state
+            self.loop.restore(state0 if resume is None else resume["loop"])
         self.T = 2.0 * np.pi / omega
         self.n = int(np.ceil(self.T / scene.run.comm_step - 1e-9))
-        self.t, self.failed = 0.0, False
+        self.t, self.failed = 0.0 if resume is None else float(resume["t"]), False
         self.nprobes = len(probes_x) if self.loop.solver is not None else 0  # the ship alone: the roll only
         self.trace = np.zeros((self.nprobes + 1, self.n))
 
@@ -163,3 +163,7 @@ class ShipPeriods:
 
     def state(self) -> dict:
         return self.loop.state()
+
+    def checkpoint(self) -> dict:
+        """What resume= needs to go on from here (as SPHPeriods.checkpoint)."""
+        return {"loop": self.loop.state(), "t": self.t, "warm": self.warm}

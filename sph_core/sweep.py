@@ -1,7 +1,9 @@
 """One frequency of a sweep with the delta-SPH solver: whole forcing periods
 of the sway at omega, from the settled layer (with the scene's ramp), from
 the particle state of the previous frequency, or from a layer laid under
-the modal system's wave at that frequency (no ramp for either). The sweep itself
+the modal system's wave at that frequency (no ramp for either), or from a
+checkpoint of its own (resume: the motion, the time and the particles of a
+whole period, so that it goes on bit for bit). The sweep itself
 (continuation, steady state, scheduling) is studies/rao.py."""
 
 import numpy as np
@@ -25,17 +27,19 @@ class SPHPeriods:
     compressible liquid whose density falls rises by that much everywhere)."""
 
     def __init__(self, cfg: SPHConfig, motion: MotionConfig, omega: float, probes_x, state0=None,
-                 samples=SAMPLES_PER_PERIOD, wave=None):
-        warm = state0 is not None or wave is not None
-        self.solver = SPHSolver(cfg if not warm else _no_settle(cfg), probes_x)
-        if state0 is not None:
+                 samples=SAMPLES_PER_PERIOD, wave=None, resume=None):
+        self.warm = bool(resume["warm"]) if resume is not None else state0 is not None or wave is not None
+        self.solver = SPHSolver(cfg if not (self.warm or resume) else _no_settle(cfg), probes_x)
+        if resume is not None:  # checkpoint(): the particles and the time of its last whole period
+            self.solver.restore(resume["solver"])
+        elif state0 is not None:
             self.solver.restore({**state0, "t": 0.0})
         elif wave is not None:  # (H, U): the modal system's state at the forcing phase of t = 0
             self.solver.lay_wave(*wave)
-        self.motion = Motion(sway_at(motion, omega, warm))
+        self.motion = Motion(sway_at(motion, omega, self.warm))
         self.T = 2.0 * np.pi / omega
         self.samples = samples
-        self.t = 0.0
+        self.t = 0.0 if resume is None else float(resume["t"])
         self.failed = None
         self.trace = np.zeros((self.solver.probes_x.size, samples))
         self.level = 0.0
@@ -63,6 +67,11 @@ class SPHPeriods:
 
     def state(self) -> dict:
         return self.solver.state()
+
+    def checkpoint(self) -> dict:
+        """What resume= needs to go on from here: the solver's state, the
+        period's time [s] and whether the motion started without its ramp."""
+        return {"solver": self.solver.state(), "t": self.t, "warm": self.warm}
 
 
 def _no_settle(cfg: SPHConfig) -> SPHConfig:

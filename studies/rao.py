@@ -26,13 +26,16 @@ valid = 0; the chain goes on from that state unless it is not finite.
 Nothing lost: each finished point is appended to rao.csv at once (its final
 state to states/ first, for the next point of its chain); a rerun with the
 same folder skips the finished points and continues each chain from its
-last state. At the end rao.csv is rewritten in a fixed order, so an
+last state. An SPH point in progress keeps a checkpoint of its last whole
+period (PointCheckpoint), so that a rerun goes on from that period. At the end rao.csv is rewritten in a fixed order, so an
 interrupted and resumed sweep ends with the same file as an uninterrupted one."""
 
 import csv
 import json
 import os
 import shutil
+import socket
+import time
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -53,7 +56,11 @@ def _bounded(names) -> tuple:
     return tuple(c for n in names for c in (n, n + "_lo", n + "_hi"))
 
 
-COLUMNS = ("omega_ratio", "direction") + _bounded(VALUES) + ("valid", "periods", "periods_used", "steady")
+COLUMNS = ("omega_ratio", "direction") + _bounded(VALUES) + ("valid", "periods", "periods_used", "steady", "shared")
+# shared: 1 where a point is its twin's run on the other branch (both start under one modal wave, share_starts)
+WALL_COLUMNS = ("direction", "omega_ratio", "periods", "wall_s", "host", "finished")  # walls.csv: a point's wall
+# time [s] over the processes that ran it, the machine, and when it ended (UTC); a twin that did not run has none
+OPTIONAL = {"shared": 0}  # columns that files written before them lack, with their value there
 SHIP_COLUMNS = COLUMNS + _bounded(SHIP_VALUES)
 PROBES = (0.95, 0.99, 1.0)
 SOLVERS = ("modal", "sph")
@@ -113,6 +120,30 @@ class PointSpec:
     @property
     def key(self):
         return (self.direction, f"{self.ratio:.6g}")
+
+
+@dataclass(frozen=True)
+class PointCheckpoint:
+    """An SPH point in progress: the values of its periods so far, its
+    stepper's checkpoint (SPHPeriods, ShipPeriods: particles, time, ramp) and
+    the chain's modal state, rewritten atomically after every period to
+    states/<key>.partial.npz and removed when the point's row is written. A
+    point stopped or killed goes on from its last whole period, and its
+    later periods repeat bit for bit (SPHSolver.state)."""
+    path: Path
+
+    def load(self):
+        return unpack(self.path.read_bytes()) if self.path.exists() else None
+
+    def periods(self) -> int:
+        record = self.load()
+        return 0 if record is None else len(record["obs"])
+
+    def save(self, record: dict) -> None:
+        write_atomic(self.path, pack(record))
+
+    def clear(self) -> None:
+        self.path.unlink(missing_ok=True)
 
 
 class _Stopped(Exception):
@@ -182,7 +213,7 @@ def _stochastic_ended(obs, tol: float, ship: bool) -> bool:
     return steady_test.stochastic_steady([x[:, j] for j in cols], scales, tol)[0]
 
 
-def compute_point(spec: PointSpec, previous=None, should_stop=None, on_period=None):
+def compute_point(spec: PointSpec, previous=None, should_stop=None, on_period=None, checkpoint=None):
     """Run one frequency; previous: (row, state) of the chain's previous point,
     or None to start from rest. Returns (row, final state or None if the run
     left its range fatally, so that the next point starts from rest). With
@@ -190,7 +221,9 @@ def compute_point(spec: PointSpec, previous=None, should_stop=None, on_period=No
     chain's continuation, and the SPH point starts under its wave.
     should_stop() is polled after every period: when true, the point is
     abandoned (_Stopped). on_period(extremes) sees each period's (max, min) of
-    eta at the probes [m] (benchmarks follow a transient with it).
+    eta at the probes [m] (benchmarks follow a transient with it). With a
+    PointCheckpoint, an SPH point goes on from the one it holds and keeps it
+    up to date after every period (previous is then not needed).
 
     The point ends by the periodic test (modal system, ship alone or with
     the modal tank) or the stochastic one (an SPH tank), studies/steady.py, or
@@ -198,9 +231,15 @@ def compute_point(spec: PointSpec, previous=None, should_stop=None, on_period=No
     scene = spec.scene
     omega = spec.ratio * (scene.omega_r if scene.ship is None else scene.ship.natural_frequency)
     x = [p * scene.tank.length for p in PROBES]
+    began = time.perf_counter()
+    stochastic = spec.solver == "sph"
+    resume = checkpoint.load() if checkpoint is not None and stochastic else None
+    ran = 0.0 if resume is None else float(resume.get("wall", 0.0))  # [s] of this point's earlier processes
     state0 = None if previous is None or spec.direction == "none" or spec.start == "rest" else previous[1]
     wave = modal_y = None
-    if spec.start == "modal":  # the chain carries the modal state; the SPH starts under its wave
+    if resume is not None:  # the point's own record: its stepper and the chain's modal state
+        state0, modal_y = None, resume.get("y")
+    elif spec.start == "modal":  # the chain carries the modal state; the SPH starts under its wave
         modal_y = modal_steady(spec, omega, x, state0, should_stop)
         state0 = None
         if modal_y is not None:
@@ -214,7 +253,7 @@ def compute_point(spec: PointSpec, previous=None, should_stop=None, on_period=No
     if ship:
         from cosim.ship_loop import ShipPeriods
 
-        stepper, fatal = ShipPeriods(scene, omega, x, state0), 1
+        stepper, fatal = ShipPeriods(scene, omega, x, state0, resume and resume["stepper"]), 1
     elif spec.solver == "modal":
         from modal_core.observe import NOT_FINITE
         from modal_core.sweep import ModalPeriods
@@ -223,11 +262,13 @@ def compute_point(spec: PointSpec, previous=None, should_stop=None, on_period=No
     else:
         from sph_core.sweep import SPHPeriods
 
-        stepper, fatal = SPHPeriods(spec.sph_config, scene.motion_config(), omega, x, state0, wave=wave), 1
-    stochastic = spec.solver == "sph"
+        stepper, fatal = SPHPeriods(spec.sph_config, scene.motion_config(), omega, x, state0, wave=wave,
+                                    resume=resume and resume["stepper"]), 1
     n_probes = stepper.trace.shape[0] - ship
     obs, traces, worst, is_steady = [], [], 0, False
-    for _ in range(spec.max_periods):
+    if resume is not None:
+        obs, worst = [list(o) for o in resume["obs"]], int(resume["worst"])
+    for _ in range(len(obs), spec.max_periods):
         if should_stop is not None and should_stop():
             raise _Stopped()
         ext, code = stepper.period()
@@ -246,6 +287,9 @@ def compute_point(spec: PointSpec, previous=None, should_stop=None, on_period=No
             is_steady = steady_test.periodic_distance(traces, spec.window) <= spec.tol
         if is_steady:
             break
+        if checkpoint is not None and stochastic:
+            checkpoint.save({"obs": np.array(obs, dtype=float), "worst": worst, "stepper": stepper.checkpoint(),
+                             "wall": ran + time.perf_counter() - began, **({} if modal_y is None else {"y": modal_y})})
     names = VALUES + (SHIP_VALUES if ship else ())
     if not obs:
         values, used = [(np.nan, np.nan, np.nan)] * len(names), 0
@@ -256,7 +300,8 @@ def compute_point(spec: PointSpec, previous=None, should_stop=None, on_period=No
     row = {"omega_ratio": float(spec.ratio), "direction": spec.direction}
     for name, (v, lo, hi) in zip(names, values):
         row.update({name: float(v), name + "_lo": float(lo), name + "_hi": float(hi)})
-    row.update({"valid": int(worst == 0), "periods": len(obs), "periods_used": int(used), "steady": int(is_steady)})
+    row.update({"valid": int(worst == 0), "periods": len(obs), "periods_used": int(used), "steady": int(is_steady),
+                "shared": 0, "wall_s": ran + time.perf_counter() - began})  # wall_s goes to walls.csv, not rao.csv
     if spec.start == "modal":  # the chain goes on from the modal state; the SPH state rides along
         return row, (None if modal_y is None else {**stepper.state(), "y": modal_y})
     return row, (None if worst == fatal else stepper.state())
@@ -298,13 +343,32 @@ def _format(row) -> dict:
 
 
 def _parse(raw, columns) -> dict:
-    row = {k: raw[k] for k in columns}
+    row = {k: raw[k] if k in raw or k not in OPTIONAL else OPTIONAL[k] for k in columns}
     for k in columns:
         if _real(k) or k == "omega_ratio":
             row[k] = float(row[k])
         elif k != "direction":
             row[k] = int(row[k])
     return row
+
+
+def _append(path: Path, columns, row: dict) -> None:
+    """One csv line, flushed to disk (the header first in a new file)."""
+    new = not path.exists() or path.stat().st_size == 0
+    with open(path, "a", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=columns)
+        if new:
+            w.writeheader()
+        w.writerow(row)
+        f.flush()
+        os.fsync(f.fileno())
+
+
+def _csv_rows(path: Path) -> list:
+    if not path.exists():
+        return []
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
 
 
 def _finished_rows(path: Path, columns) -> dict:
@@ -345,9 +409,7 @@ def lock_folder(folder: Path) -> int:
     when the process ends, however it ends), with the holder written in it.
     Returns the descriptor to keep open; SweepLocked names the holder."""
     import fcntl
-    import socket
     import sys
-    import time
 
     folder.mkdir(parents=True, exist_ok=True)
     fd = os.open(folder / "rao.lock", os.O_RDWR | os.O_CREAT, 0o644)
@@ -374,6 +436,7 @@ class SweepFolder:
     def __init__(self, out_dir, identity: dict, force=False, columns=COLUMNS):
         self.dir, self.columns = Path(out_dir), columns
         self.csv, self.states, self.ident = self.dir / "rao.csv", self.dir / "states", self.dir / "sweep.json"
+        self.walls = self.dir / "walls.csv"
         self._lock = lock_folder(self.dir)
         try:
             self._open(identity, force)
@@ -411,22 +474,24 @@ class SweepFolder:
     def _state_path(self, key) -> Path:
         return self.states / f"{key[0]}_{key[1]}.npz"
 
+    def checkpoint(self, key) -> PointCheckpoint:
+        return PointCheckpoint(self.states / f"{key[0]}_{key[1]}.partial.npz")
+
     def load_state(self, key):
         p = self._state_path(key)
         return unpack(p.read_bytes()) if p.exists() else None
 
     def record(self, key, row, state) -> None:
-        """State first (atomic), then the row, flushed: a row implies its state."""
+        """State first (atomic), then the row, flushed: a row implies its state.
+        A row with wall_s (compute_point's) adds its line to walls.csv."""
         if state is not None:
             write_atomic(self._state_path(key), pack(state))
-        new = not self.csv.exists() or self.csv.stat().st_size == 0
-        with open(self.csv, "a", newline="") as f:
-            w = csv.DictWriter(f, fieldnames=self.columns)
-            if new:
-                w.writeheader()
-            w.writerow(_format(row))
-            f.flush()
-            os.fsync(f.fileno())
+        _append(self.csv, self.columns, _format({k: row[k] for k in self.columns}))
+        if "wall_s" in row:
+            _append(self.walls, WALL_COLUMNS, {"direction": key[0], "omega_ratio": key[1], "periods": row["periods"],
+                                               "wall_s": f"{row['wall_s']:.1f}", "host": socket.gethostname(),
+                                               "finished": time.strftime("%Y-%m-%d %H:%M", time.gmtime())})
+        self.checkpoint(key).clear()
 
     def rewrite(self, rows) -> None:
         tmp = self.csv.with_suffix(".tmp")
@@ -569,24 +634,53 @@ def _sweep_into(folder, scene, ratios, direction, solver, n_periods, window, tol
     progress = Progress(total, label="points", unit="")
     progress.update(len(done))
 
-    def finish(spec, result):
-        folder.record(spec.key, result[0], result[1] if spec.direction != "none" else None)
-        done[spec.key] = result[0]
+    twins = {}  # the key of a point that runs -> its twin's on the other branch, the same run (share_starts)
+
+    def record(key, row, state):
+        folder.record(key, row, state)
+        done[key] = {k: v for k, v in row.items() if k != "wall_s"}
         progress.update(len(done))
+
+    def finish(spec, result):
+        record(spec.key, result[0], result[1] if spec.direction != "none" else None)
+        if spec.key in twins:
+            record(twins[spec.key], {**done[spec.key], "direction": twins[spec.key][0], "shared": 1}, result[1])
 
     stop = should_stop or (lambda: False)
     try:
-        todo = modal_start_points(plan, done, stop) if start == "modal" else resume_points(plan, done, folder)
+        if start == "modal":
+            todo, starts = modal_start_points(plan, done, stop)
+            for up, down in share_starts(plan, starts, 0.1 * tol).items():
+                if up not in done or down not in done:  # the one finished or under way runs, else the up one
+                    under_way = folder.checkpoint(down).path.exists() and not folder.checkpoint(up).path.exists()
+                    run, copy = (down, up) if down in done or under_way and up not in done else (up, down)
+                    twins[run] = copy
+            todo = [(c, p) for c, p in todo if c[0].key not in twins.values()]
+            if twins:
+                progress.note(f"{len(twins)} point(s) are their twins' runs on the other branch (their modal starts "
+                              f"agree to --tol/10): {', '.join(' '.join(k) for k in twins.values())}")
+            for run in [k for k in twins if k in done]:  # the twin finished before it was known
+                copy = twins.pop(run)
+                record(copy, {**done[run], "direction": copy[0], "shared": 1}, folder.load_state(run))
+        else:
+            todo = resume_points(plan, done, folder)
+        todo.sort(key=lambda item: not folder.checkpoint(item[0][0].key).path.exists())  # those under way first
         if scheduler == "serial":
             for chain, previous in todo:
                 for spec in chain:
-                    periods = iter(range(1, spec.max_periods + 1))
+                    ck = folder.checkpoint(spec.key)
+                    periods = iter(range(ck.periods() + 1, spec.max_periods + 1))
                     detail = f"{spec.direction} {spec.ratio:.6g}: period {{}}/{spec.max_periods}"
                     previous = compute_point(spec, previous, stop, on_period=lambda _: progress.update(
-                        len(done), detail=detail.format(next(periods))))
+                        len(done), detail=detail.format(next(periods))), checkpoint=ck)
                     finish(spec, previous)
         else:
-            _run_dask(todo, finish, scheduler, n_workers, stop)
+            def under_way(keys):  # the periods of the points in progress, from their checkpoints
+                counts = [(k, folder.checkpoint(k)) for k in keys]
+                progress.update(len(done), detail=", ".join(
+                    f"{k[0]} {k[1]}: period {ck.periods()}/{n_periods}" for k, ck in counts if ck.path.exists()))
+
+            _run_dask(todo, finish, scheduler, n_workers, stop, folder.checkpoint, under_way)
     except _Stopped:
         raise SweepInterrupted(len(done), total, out_dir) from None
     finally:
@@ -599,7 +693,8 @@ def _sweep_into(folder, scene, ratios, direction, solver, n_periods, window, tol
 def merge(out_dir, sources) -> list:
     """Join sweep folders of one sweep (the same sweep.json: the same scene and
     settings, any frequency range or branch) into out_dir, which may hold
-    points of it already: every point with its state, rows in sweep order
+    points of it already: every point with its state (and the checkpoint of
+    a point under way in a part that no folder has finished), rows in sweep order
     (up ascending, down descending, none ascending). A point that two folders
     hold with different values is refused (ValueError naming it), and so is a
     folder of another sweep (SweepMismatch). `slosh rao` run again into
@@ -636,6 +731,15 @@ def merge(out_dir, sources) -> list:
                         rows[key], origin[key] = row, src
             finally:
                 part.close()
+            have = {(w["direction"], w["omega_ratio"]) for w in _csv_rows(out.walls)}
+            for w in _csv_rows(src / "walls.csv"):  # the wall times of its points, once each
+                if (w["direction"], w["omega_ratio"]) not in have:
+                    _append(out.walls, WALL_COLUMNS, w)
+            for ck in sorted(src.glob("states/*.partial.npz")):  # a point under way there goes on here
+                if not (out.states / ck.name).exists():
+                    write_atomic(out.states / ck.name, ck.read_bytes())
+        for key in rows:  # (unless some folder finished it)
+            out.checkpoint(key).clear()
         order = {"up": 1.0, "none": 1.0, "down": -1.0}
         merged = sorted(rows.values(), key=lambda r: (r["direction"], order[r["direction"]] * r["omega_ratio"]))
         out.rewrite(merged)
@@ -659,32 +763,49 @@ def resume_points(plan, done, folder) -> list:
     return todo
 
 
-def modal_start_points(plan, done, should_stop=None) -> list:
+def modal_start_points(plan, done, should_stop=None) -> tuple:
     """With --start modal an SPH point needs only the modal state of its chain's
     previous point: the modal chains are run here first (about a second a
     point, modal_steady), and every unfinished SPH point becomes a chain of
     its own, all of them free to run at once. compute_point reruns that one
-    modal step from the same state (the same numbers)."""
-    todo = []
+    modal step from the same state (the same numbers). Returns (todo, key ->
+    the modal state its SPH point starts under, None: from rest)."""
+    todo, starts = [], {}
     for chain in plan:
         y = None
         for spec in chain:
             if spec.key not in done:
                 todo.append(([spec], None if y is None else (None, {"y": y})))
-            if spec is chain[-1]:  # no later point needs its modal state
-                break
             omega = spec.ratio * spec.scene.omega_r
             x = [p * spec.scene.tank.length for p in PROBES]
-            y = modal_steady(spec, omega, x, None if y is None else {"y": y}, should_stop)
-    return todo
+            y = starts[spec.key] = modal_steady(spec, omega, x, None if y is None else {"y": y}, should_stop)
+    return todo, starts
 
 
-def _run_dask(todo, finish, scheduler, n_workers, should_stop):
+def share_starts(plan, starts, tol: float) -> dict:
+    """up key -> down key of the frequencies where the two branches' SPH
+    points start under the same modal wave, |y_up - y_down| <= tol |y_up|
+    (2-norm of the modal state (H, U)): outside the modal system's
+    hysteresis band the chains reach one periodic state, and the SPH point,
+    deterministic from its start, is one run recorded on both branches
+    (shared = 1 on the row of the twin that did not run). The sweep takes tol = --tol / 10, a
+    difference of start the SPH's 95% interval cannot see."""
+    twins = {}
+    for down in [s.key for c in plan for s in c if s.direction == "down"]:
+        up = ("up", down[1])
+        a, b = starts.get(up), starts.get(down)
+        if a is not None and b is not None and np.linalg.norm(a - b) <= tol * np.linalg.norm(a):
+            twins[up] = down
+    return twins
+
+
+def _run_dask(todo, finish, scheduler, n_workers, should_stop, checkpoint_of, under_way=None):
     """Each chain as Dask futures, each depending on the previous point's.
     The local cluster's worker processes ignore SIGINT (a Ctrl-C reaches the
     whole process group; this process decides, through should_stop); on a
     stop the futures are cancelled and the cluster is closed with Dask's
-    logging silenced, then _Stopped is raised."""
+    logging silenced, then _Stopped is raised. under_way(keys) is called
+    every 10 s with the keys of the points not finished yet."""
     import logging
     import signal
 
@@ -698,8 +819,10 @@ def _run_dask(todo, finish, scheduler, n_workers, should_stop):
         env = os.environ.get("DASK_LOGGING__DISTRIBUTED")
         os.environ["DASK_LOGGING__DISTRIBUTED"] = "error"
         try:
+            # the scheduler's HTTP server on a free local port: with None it takes 8787, and a second sweep on
+            # the machine warned that the port was in use
             cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
-                                   dashboard_address=None)
+                                   dashboard_address="127.0.0.1:0")
         finally:
             signal.signal(signal.SIGINT, previous)
             if env is None:
@@ -715,11 +838,14 @@ def _run_dask(todo, finish, scheduler, n_workers, should_stop):
         for chain, previous in todo:
             prev = previous
             for spec in chain:
-                fut = client.submit(compute_point, spec, prev, pure=False)
+                fut = client.submit(compute_point, spec, prev, checkpoint=checkpoint_of(spec.key), pure=False)
                 futures[fut] = spec
                 prev = fut if spec.direction != "none" else None
-        pending = set(futures)
+        pending, told = set(futures), time.monotonic()
         while pending and not stopped:
+            if under_way is not None and time.monotonic() - told > 10.0:
+                under_way([futures[f].key for f in pending])
+                told = time.monotonic()
             try:
                 done, pending = wait(pending, timeout=0.2, return_when="FIRST_COMPLETED")
             except TimeoutError:

@@ -55,7 +55,7 @@ def test_rao_contract(tmp_path):
     rows = list(csv.DictReader(open(tmp_path / "rao.csv")))
     values = ["eta_095_max", "eta_099_max", "eta_100_max", "eta_100_min", "eta_095_mean", "eta_099_mean", "eta_100_mean"]
     assert list(rows[0]) == ["omega_ratio", "direction", *[c + s for c in values for s in ("", "_lo", "_hi")],
-                             "valid", "periods", "periods_used", "steady"]
+                             "valid", "periods", "periods_used", "steady", "shared"]
     assert sorted((r["direction"], float(r["omega_ratio"])) for r in rows) == [
         ("down", 0.9), ("down", 0.95), ("down", 1.0), ("up", 0.9), ("up", 0.95), ("up", 1.0)]
     for r in rows:

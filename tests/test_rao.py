@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from fmus.archive import unpack
-from studies.rao import compute_point, chains, parse_range, sweep
+from studies.rao import PointCheckpoint, SweepInterrupted, _Stopped, chains, compute_point, merge, parse_range, sweep
 from scene import load_scene
 
 pytestmark = pytest.mark.integration
@@ -157,6 +157,62 @@ def test_sph_point_started_under_the_modal_wave_is_near_its_steady_state_at_once
     assert warm["eta_100_max"] >= 0.5 * modal["eta_100_max"]
     assert cold["eta_100_max"] <= 0.3 * modal["eta_100_max"]
     assert "y" in unpack((tmp_path / "w" / "states" / "up_1.02.npz").read_bytes())  # the chain's modal state
+
+
+def test_a_stopped_sph_point_goes_on_from_its_last_whole_period(tmp_path):
+    """An SPH point (lr1, h/dx = 4, 1.02 up, 4 periods) stopped after its 2nd
+    period keeps a checkpoint of 2 periods; run again, it computes only the
+    other 2 and ends with the uninterrupted point's row and state, bit for
+    bit. In a sweep: stopped after 1 period, merged into another folder and
+    rerun there, its row is the uninterrupted point's and the checkpoint is gone."""
+    scene = load_scene("lr1", ["sph.resolution=4", "output.plots=false"])
+    spec = chains(scene, np.array([1.02]), "up", "sph", 4, 1, 0.02, start="modal")[0][0]
+    row, state = compute_point(spec)
+    assert row.pop("wall_s") > 0.0  # (the point's wall time [s], for walls.csv)
+    ck = PointCheckpoint(tmp_path / "p.partial.npz")
+    with pytest.raises(_Stopped):
+        compute_point(spec, should_stop=lambda: ck.periods() >= 2, checkpoint=ck)
+    assert ck.periods() == 2
+    seen = []
+    again, state_again = compute_point(spec, on_period=seen.append, checkpoint=ck)
+    resumed_wall = again.pop("wall_s")
+    assert len(seen) == 2 and repr(again) == repr(row)  # (repr: NaN bounds before MIN_PERIODS)
+    assert np.array_equal(state_again["S"], state["S"]) and np.array_equal(state_again["y"], state["y"])
+
+    partial = PointCheckpoint(tmp_path / "b" / "states" / "up_1.02.partial.npz")
+    with pytest.raises(SweepInterrupted):
+        sweep(scene, np.array([1.02]), "up", tmp_path / "b", 4, 1, "sph", scheduler="serial",
+              should_stop=lambda: partial.periods() >= 1)
+    assert partial.periods() == 1
+    merge(tmp_path / "c", [tmp_path / "b"])  # the checkpoint goes with the part into the merged folder
+    rows = sweep(scene, np.array([1.02]), "up", tmp_path / "c", 4, 1, "sph", scheduler="serial")
+    assert repr(rows) == repr([row]) and not (tmp_path / "c" / "states" / partial.path.name).exists()
+    walls = rows_of(tmp_path / "c" / "walls.csv")  # its wall time, over both processes' periods
+    assert [(w["direction"], w["omega_ratio"], w["periods"]) for w in walls] == [("up", "1.02", "4")]
+    assert 0.0 < float(walls[0]["wall_s"]) and resumed_wall > 0.0
+
+
+def test_the_branches_share_an_sph_point_where_their_modal_starts_agree(tmp_path):
+    """lr1, h/dx = 4, both branches, the modal start: at 0.8 the modal chains
+    reach one state (0.0006% apart at x/L = 1), so the down point is the up
+    point's run (shared = 1, the same values); at 1.1, inside the modal
+    hysteresis band (crest 44.8 mm up, 5.6 mm down), each branch runs its
+    own point, and the down crest stays below half the up one. Of twins, the
+    one under way runs."""
+    scene = load_scene("lr1", ["sph.resolution=4", "output.plots=false"])
+    rows = sweep(scene, np.array([0.8, 1.1]), "both", tmp_path, 2, 1, "sph", scheduler="serial")
+    by = {(r["direction"], round(r["omega_ratio"], 6)): r for r in rows}
+    assert by["down", 0.8]["shared"] == 1 and by["up", 0.8]["shared"] == 0
+    assert all(by["down", 0.8][k] == by["up", 0.8][k] for k in ("eta_100_max", "eta_100_min", "periods"))
+    assert by["down", 1.1]["shared"] == 0 and by["up", 1.1]["shared"] == 0
+    assert by["down", 1.1]["eta_100_max"] < 0.5 * by["up", 1.1]["eta_100_max"]
+    # the twin that is under way (a checkpoint) is the one that runs: here the down point
+    partial = PointCheckpoint(tmp_path / "d" / "states" / "down_0.8.partial.npz")
+    with pytest.raises(SweepInterrupted):
+        sweep(scene, np.array([0.8]), "down", tmp_path / "d", 2, 1, "sph", scheduler="serial",
+              should_stop=lambda: partial.periods() >= 1)
+    rows = sweep(scene, np.array([0.8]), "both", tmp_path / "d", 2, 1, "sph", scheduler="serial")
+    assert [(r["direction"], r["shared"]) for r in rows] == [("up", 1), ("down", 0)]
 
 
 @pytest.mark.integration
