@@ -27,8 +27,11 @@ Nothing lost: each finished point is appended to rao.csv at once (its final
 state to states/ first, for the next point of its chain); a rerun with the
 same folder skips the finished points and continues each chain from its
 last state. An SPH point in progress keeps a checkpoint of its last whole
-period (PointCheckpoint), so that a rerun goes on from that period. At the end rao.csv is rewritten in a fixed order, so an
-interrupted and resumed sweep ends with the same file as an uninterrupted one."""
+period (PointCheckpoint), so that a rerun goes on from that period. At the
+end rao.csv is rewritten in a fixed order, so an interrupted and resumed
+sweep ends with the same file as an uninterrupted one. With both branches
+and the modal start, a frequency whose two modal starts agree is one SPH
+run (share_starts)."""
 
 import csv
 import json
@@ -785,16 +788,23 @@ def modal_start_points(plan, done, should_stop=None) -> tuple:
 def share_starts(plan, starts, tol: float) -> dict:
     """up key -> down key of the frequencies where the two branches' SPH
     points start under the same modal wave, |y_up - y_down| <= tol |y_up|
-    (2-norm of the modal state (H, U)): outside the modal system's
+    (2-norm of the modal state (H, U)), or where both start from rest (the
+    modal system left its range on both chains): outside the modal system's
     hysteresis band the chains reach one periodic state, and the SPH point,
     deterministic from its start, is one run recorded on both branches
-    (shared = 1 on the row of the twin that did not run). The sweep takes tol = --tol / 10, a
-    difference of start the SPH's 95% interval cannot see."""
+    (shared = 1 on the row of the twin that did not run). The sweep takes
+    tol = --tol / 10, a difference of start the SPH's 95% interval cannot see."""
     twins = {}
     for down in [s.key for c in plan for s in c if s.direction == "down"]:
         up = ("up", down[1])
-        a, b = starts.get(up), starts.get(down)
-        if a is not None and b is not None and np.linalg.norm(a - b) <= tol * np.linalg.norm(a):
+        if up not in starts or down not in starts:
+            continue
+        a, b = starts[up], starts[down]  # None: the modal system left its range, the point starts from rest
+        if a is None or b is None:
+            same = a is None and b is None
+        else:
+            same = np.linalg.norm(a - b) <= tol * np.linalg.norm(a)
+        if same:
             twins[up] = down
     return twins
 

@@ -215,6 +215,20 @@ def test_the_branches_share_an_sph_point_where_their_modal_starts_agree(tmp_path
     assert [(r["direction"], r["shared"]) for r in rows] == [("up", 1), ("down", 0)]
 
 
+def test_twins_are_points_of_one_start():
+    """share_starts on given starts: two points that both start from rest (the
+    modal system left its range on both chains) are one run; one from rest
+    and one under a wave are not, nor are two waves 1% apart at tol 0.002."""
+    from studies.rao import share_starts
+
+    plan = chains(load_scene("lr1", ["output.plots=false"]), np.array([0.8, 1.0, 1.2]), "both", "sph", 2, 1, 0.02)
+    y = np.linspace(1.0, 2.0, 8)
+    starts = {("up", "0.8"): None, ("down", "0.8"): None, ("up", "1"): None, ("down", "1"): y,
+              ("up", "1.2"): y, ("down", "1.2"): 1.01 * y}
+    assert share_starts(plan, starts, 0.002) == {("up", "0.8"): ("down", "0.8")}
+    assert share_starts(plan, starts, 0.02) == {("up", "0.8"): ("down", "0.8"), ("up", "1.2"): ("down", "1.2")}
+
+
 @pytest.mark.integration
 def test_sweep_runs_where_numba_may_use_fewer_threads_than_there_are_cores(tmp_path):
     """A sweep in a shell with NUMBA_NUM_THREADS=1 (fewer than the cores):
