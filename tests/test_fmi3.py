@@ -49,11 +49,15 @@ def test_the_master_runs_fmi3_bitwise_as_fmi2(fmus, fmus3, tmp_path, overrides):
     assert len(two) == len(three) > 10
     s = scene.run.solvers[0]
     assert set(three[0]) - set(two[0]) == {f"{s}.eta_profile[{i}]" for i in range(len(PROFILE_X))}
+    if s == "sph":  # each SPH FMU carries its own sph_core, compiled by numba or loaded from its cache (see
+        # conftest): the last bits may differ, so each signal agrees to 1e-9 of its own largest value (a value
+        # near zero, such as a load at rest, has no relative precision of its own)
+        for k in two[0]:
+            x, y = (np.array([float(r[k]) for r in rows]) for rows in (two, three))
+            assert np.abs(x - y).max() <= 1e-9 * np.abs(x).max(), k
     for a, b in zip(two, three):
         if s == "modal":
             assert all(a[k] == b[k] for k in a), a["time"]
-        else:  # each SPH FMU carries its own sph_core, compiled by numba or loaded from its cache: see conftest
-            assert all(np.isclose(float(a[k]), float(b[k]), rtol=1e-9, atol=1e-15) for k in a), a["time"]
         for i, probe in ((95, "eta_095"), (99, "eta_099"), (100, "eta_100")):
             assert b[f"{s}.eta_profile[{i}]"] == b[f"{s}.{probe}"]
     last = np.array([float(three[-1][f"{s}.eta_profile[{i}]"]) for i in range(len(PROFILE_X))])
