@@ -29,7 +29,7 @@ class SPHPeriods:
     def __init__(self, cfg: SPHConfig, motion: MotionConfig, omega: float, probes_x, state0=None,
                  samples=SAMPLES_PER_PERIOD, wave=None, resume=None):
         self.warm = bool(resume["warm"]) if resume is not None else state0 is not None or wave is not None
-        self.solver = SPHSolver(cfg if not (self.warm or resume) else _no_settle(cfg), probes_x)
+        self.solver = SPHSolver(cfg if not (self.warm or resume is not None) else _no_settle(cfg), probes_x)
         if resume is not None:  # checkpoint(): the particles and the time of its last whole period
             self.solver.restore(resume["solver"])
         elif state0 is not None:

@@ -655,8 +655,8 @@ def _sweep_into(folder, scene, ratios, direction, solver, n_periods, window, tol
             todo, starts = modal_start_points(plan, done, stop)
             for up, down in share_starts(plan, starts, 0.1 * tol).items():
                 if up not in done or down not in done:  # the one finished or under way runs, else the up one
-                    under_way = folder.checkpoint(down).path.exists() and not folder.checkpoint(up).path.exists()
-                    run, copy = (down, up) if down in done or under_way and up not in done else (up, down)
+                    down_first = folder.checkpoint(down).path.exists() and not folder.checkpoint(up).path.exists()
+                    run, copy = (down, up) if down in done or down_first and up not in done else (up, down)
                     twins[run] = copy
             todo = [(c, p) for c, p in todo if c[0].key not in twins.values()]
             if twins:
