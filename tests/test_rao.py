@@ -7,6 +7,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -227,6 +228,28 @@ def test_twins_are_points_of_one_start():
               ("up", "1.2"): y, ("down", "1.2"): 1.01 * y}
     assert share_starts(plan, starts, 0.002) == {("up", "0.8"): ("down", "0.8")}
     assert share_starts(plan, starts, 0.02) == {("up", "0.8"): ("down", "0.8"), ("up", "1.2"): ("down", "1.2")}
+
+
+def test_the_sweep_report_of_a_modal_folder_is_the_modal_system_itself(tmp_path):
+    """scripts/sweep_report.py on a modal sweep folder (0.9:1.3:0.1, both
+    branches): one table row per point, each 0.0% from the modal RAO it
+    computes itself over the same range; the up branch's jump lies between
+    two neighbouring frequencies, and a folder with a gap says so."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("sweep_report", Path(__file__).parents[1] / "scripts" /
+                                                  "sweep_report.py")
+    sweep_report = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(sweep_report)
+    scene = load_scene("lr1", ["output.plots=false"])
+    sweep(scene, parse_range("0.9:1.3:0.1"), "both", tmp_path / "m", scheduler="serial")
+    table, jumps, png = sweep_report.report(scene, tmp_path / "m", "0.9:1.3:0.1")
+    rows = table.splitlines()[2:]
+    assert len(rows) == 10 and png.exists()
+    assert all(abs(float(c)) < 0.05 for r in rows for c in r.split("|")[-2].replace("%", "").split("/")), table
+    assert jumps["up"][0] != "missing" and round(abs(jumps["up"][1] - jumps["up"][0]), 6) == 0.1
+    sweep(scene, np.array([0.9, 1.0, 1.3]), "up", tmp_path / "gap", scheduler="serial")
+    assert sweep_report.report(scene, tmp_path / "gap", "0.9:1.3:0.1")[1]["up"][0] == "missing"
 
 
 @pytest.mark.integration
