@@ -376,16 +376,13 @@ def _csv_rows(path: Path) -> list:
 
 def _finished_rows(path: Path, columns) -> dict:
     """key (direction, ratio) -> row of a rao.csv; a torn last line is dropped."""
-    if not path.exists():
-        return {}
     rows = {}
-    with open(path, newline="") as f:
-        for raw in csv.DictReader(f):
-            try:
-                row = _parse(raw, columns)
-            except (KeyError, TypeError, ValueError):
-                continue
-            rows[(row["direction"], f"{row['omega_ratio']:.6g}")] = row
+    for raw in _csv_rows(path):
+        try:
+            row = _parse(raw, columns)
+        except (KeyError, TypeError, ValueError):
+            continue
+        rows[(row["direction"], f"{row['omega_ratio']:.6g}")] = row
     return rows
 
 
