@@ -2,14 +2,18 @@
 points (as the data folders' READMEs give them), DIR/rao_vs_modal.png and
 the jump frequencies of each branch.
 
-    python scripts/sweep_report.py SCENE DIR --omega-ratio 0.8:1.3:0.02 [--set key=value ...]
+    python scripts/sweep_report.py SCENE DIR --omega-ratio 0.8:1.3:0.02 [--probe 0.99] [--set key=value ...]
 
-Per point: the crest at x/L = 1 with its 95% interval and the trough [mm],
-the periods run, steady, the wall time (DIR/walls.csv) and the modal
-system's crest and trough at the same frequency and branch, with the
-point's difference from them. The modal RAO is swept here over the whole
---omega-ratio range with continuation on both branches (the chains the
-SPH's modal starts came from), at the modal defaults (300 periods, tol
+Per point: the crest at the probe (x/L = 1 unless --probe names 0.95 or
+0.99, rao.csv's other crests; then the plot is
+DIR/rao_vs_modal_x<probe>.png) with its 95% interval, the trough [mm] (at
+x/L = 1 only, the one trough rao.csv keeps), the periods run, steady, the
+wall time (DIR/walls.csv) and the modal system's crest and trough at the
+same frequency and branch, with the point's difference from them ("left
+its range" where the modal point is not valid; it is left out of the plot
+too). The modal RAO is swept here over the whole --omega-ratio range with
+continuation on both branches (the chains the SPH's modal starts came
+from), at the modal defaults (300 periods, tol
 0.005). Crests and troughs are from each period's mean level in both."""
 
 import argparse
@@ -23,7 +27,7 @@ sys.path.insert(0, str(ROOT))
 from cosim.plots import draw_rao, legend_rao  # noqa: E402  (it chooses the Agg backend)
 import matplotlib.pyplot as plt  # noqa: E402
 from scene import load_scene  # noqa: E402
-from studies.rao import _csv_rows, parse_range, read_sweep, sweep  # noqa: E402
+from studies.rao import VALUES, _csv_rows, parse_range, read_sweep, sweep  # noqa: E402
 from studies.reproduce import bifurcation  # noqa: E402
 
 
@@ -31,45 +35,53 @@ def _order(r):
     return (r["direction"] != "up", r["omega_ratio"] if r["direction"] == "up" else -r["omega_ratio"])
 
 
-def report(scene, folder, omega_ratio: str) -> tuple:
+def report(scene, folder, omega_ratio: str, probe: float = 1.0) -> tuple:
     """(Markdown table, {branch: (ratio before, ratio after) of its largest jump, ("missing", before,
-    after) where the folder lacks points between them, or None below 3 points}, png path)."""
+    after) where the folder lacks points between them, or None below 3 points}, png path), for the
+    crest at x/L = probe."""
     folder = Path(folder)
+    crest = f"eta_{round(100 * probe):03d}_max"  # rao.csv's column of that probe (studies.rao.VALUES)
+    with_trough = probe == 1.0  # rao.csv keeps the trough at x/L = 1 only
     _, rows = read_sweep(folder)
     grid = parse_range(omega_ratio)
     with tempfile.TemporaryDirectory() as tmp:
         modal = sweep(scene, grid, "both", tmp, solver="modal", scheduler="serial")
     ref = {(m["direction"], f"{m['omega_ratio']:.6g}"): m for m in modal}
     walls = {(w["direction"], w["omega_ratio"]): w for w in _csv_rows(folder / "walls.csv")}
-    lines = ["| omega/omega_r | branch | crest at x/L = 1 [mm] (95% interval) | trough [mm] | periods | steady | "
-             "wall | modal crest / trough [mm] | against modal |", "| --- " * 9 + "|"]
+    head = [f"crest at x/L = {probe:g} [mm] (95% interval)", *(["trough [mm]"] if with_trough else []), "periods",
+            "steady", "wall", "modal crest" + (" / trough" if with_trough else "") + " [mm]", "against modal"]
+    lines = ["| omega/omega_r | branch | " + " | ".join(head) + " |", "| --- " * (len(head) + 2) + "|"]
     for r in sorted(rows, key=_order):
         key = (r["direction"], f"{r['omega_ratio']:.6g}")
         m, w = ref.get(key), walls.get(key)
-        crest, lo, hi, trough = (1e3 * r[k] for k in ("eta_100_max", "eta_100_max_lo", "eta_100_max_hi",
-                                                       "eta_100_min"))
-        wall = "" if w is None else f"{float(w['wall_s']) / 60:.0f} min"
-        modal_cells = " | " if m is None else (
-            f"{1e3 * m['eta_100_max']:.3f} / {1e3 * m['eta_100_min']:.3f} | "
-            f"{100 * (r['eta_100_max'] / m['eta_100_max'] - 1):+.1f}% / "
-            f"{100 * (r['eta_100_min'] / m['eta_100_min'] - 1):+.1f}%")
-        lines.append(f"| {key[1]} | {key[0]}{' (shared)' if r['shared'] else ''} | {crest:.3f} ({lo:.3f} - {hi:.3f}) "
-                     f"| {trough:.3f} | {r['periods']} | {'yes' if r['steady'] else 'no'} | {wall} | {modal_cells} |")
+        cols = [crest, "eta_100_min"] if with_trough else [crest]
+        cells = [f"{1e3 * r[crest]:.3f} ({1e3 * r[crest + '_lo']:.3f} - {1e3 * r[crest + '_hi']:.3f})",
+                 *([f"{1e3 * r['eta_100_min']:.3f}"] if with_trough else []), str(r["periods"]),
+                 "yes" if r["steady"] else "no", "" if w is None else f"{float(w['wall_s']) / 60:.0f} min"]
+        if m is None:
+            cells += ["", ""]
+        elif not m["valid"]:
+            cells += ["left its range", ""]
+        else:
+            cells += [" / ".join(f"{1e3 * m[c]:.3f}" for c in cols),
+                      " / ".join(f"{100 * (r[c] / m[c] - 1):+.1f}%" for c in cols)]
+        lines.append(f"| {key[1]} | {key[0]}{' (shared)' if r['shared'] else ''} | " + " | ".join(cells) + " |")
     step = float(grid[1] - grid[0]) if grid.size > 1 else 0.0
     jumps = {d: bifurcation(sorted(rows, key=_order), d) for d in ("up", "down")}
     jumps = {d: j if j is None or abs(j[1] - j[0]) < 1.5 * step else ("missing", *j) for d, j in jumps.items()}
     fig, ax = plt.subplots(figsize=(10, 5))
-    kinds = draw_rao(ax, modal, "eta_100_max", scene.fluid.depth, "modal", marker="s", ls="--")
-    kinds |= draw_rao(ax, rows, "eta_100_max", scene.fluid.depth, folder.name)
+    kinds = draw_rao(ax, [m for m in modal if m["valid"]], crest, scene.fluid.depth, "modal", marker="s", ls="--")
+    kinds |= draw_rao(ax, rows, crest, scene.fluid.depth, folder.name)
     ax.set_xlabel("omega/omega_r [-]")
-    ax.set_ylabel("steady crest eta/h [-] at x/L = 1, from the mean level")
+    ax.set_ylabel(f"steady crest eta/h [-] at x/L = {probe:g}, from the mean level")
     ax.set_title(f"{scene.name}: {folder.name} against the modal system")
     ax.grid(alpha=0.3)
     legend_rao(ax, kinds)
     fig.tight_layout()
-    fig.savefig(folder / "rao_vs_modal.png", dpi=110)
+    png = folder / ("rao_vs_modal.png" if with_trough else f"rao_vs_modal_x{probe:g}.png")
+    fig.savefig(png, dpi=110)
     plt.close(fig)
-    return "\n".join(lines), jumps, folder / "rao_vs_modal.png"
+    return "\n".join(lines), jumps, png
 
 
 def main(argv=None):
@@ -77,10 +89,14 @@ def main(argv=None):
     ap.add_argument("scene")
     ap.add_argument("folder")
     ap.add_argument("--omega-ratio", required=True, help="the sweep's range, start:stop:step")
+    ap.add_argument("--probe", type=float, default=1.0, help="x/L of the crest reported: 0.95, 0.99 or 1")
     ap.add_argument("--set", action="append", default=[], help="scene overrides, as slosh rao's --set")
     a = ap.parse_args(argv)
     scene = load_scene(a.scene, [*a.set, "output.plots=false"])
-    table, jumps, png = report(scene, a.folder, a.omega_ratio)
+    crests = [float(v[4:7]) / 100 for v in VALUES if v.endswith("_max") and v.startswith("eta_")]
+    if not any(abs(a.probe - x) < 1e-9 for x in crests):
+        ap.error(f"--probe: {a.probe:g} is not one of rao.csv's crests, x/L = {', '.join(f'{x:g}' for x in crests)}")
+    table, jumps, png = report(scene, a.folder, a.omega_ratio, a.probe)
     print(table)
     for d, j in jumps.items():
         where = ("fewer than 3 points" if j is None else f"not resolved: points missing between {j[1]:g} and "

@@ -241,17 +241,23 @@ def test_twins_are_points_of_one_start():
     assert share_starts(plan, starts, 0.02) == {("up", "0.8"): ("down", "0.8"), ("up", "1.2"): ("down", "1.2")}
 
 
+def _sweep_report():
+    """scripts/sweep_report.py as a module (scripts/ is not a package)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("sweep_report", Path(__file__).parents[1] / "scripts" /
+                                                  "sweep_report.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
 def test_the_sweep_report_of_a_modal_folder_is_the_modal_system_itself(tmp_path):
     """scripts/sweep_report.py on a modal sweep folder (0.9:1.3:0.1, both
     branches): one table row per point, each 0.0% from the modal RAO it
     computes itself over the same range; the up branch's jump lies between
     two neighbouring frequencies, and a folder with a gap says so."""
-    import importlib.util
-
-    spec = importlib.util.spec_from_file_location("sweep_report", Path(__file__).parents[1] / "scripts" /
-                                                  "sweep_report.py")
-    sweep_report = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(sweep_report)
+    sweep_report = _sweep_report()
     scene = load_scene("lr1", ["output.plots=false"])
     sweep(scene, parse_range("0.9:1.3:0.1"), "both", tmp_path / "m", scheduler="serial")
     table, jumps, png = sweep_report.report(scene, tmp_path / "m", "0.9:1.3:0.1")
@@ -261,6 +267,26 @@ def test_the_sweep_report_of_a_modal_folder_is_the_modal_system_itself(tmp_path)
     assert jumps["up"][0] != "missing" and round(abs(jumps["up"][1] - jumps["up"][0]), 6) == 0.1
     sweep(scene, np.array([0.9, 1.0, 1.3]), "up", tmp_path / "gap", scheduler="serial")
     assert sweep_report.report(scene, tmp_path / "gap", "0.9:1.3:0.1")[1]["up"][0] == "missing"
+
+
+def test_the_sweep_report_names_a_modal_point_out_of_its_range_and_reads_the_other_probes(tmp_path):
+    """scripts/sweep_report.py --probe: at x/L = 0.95 the lr1 modal folder is
+    again 0.0% from the modal RAO, in a table without the trough (rao.csv
+    keeps it at x/L = 1 only) and a plot of its own; at INSEAN (A/h = 2.33)
+    the modal system leaves its range after 2-3 periods, and each such point
+    is "left its range" with no difference computed against it."""
+    sweep_report = _sweep_report()
+    scene = load_scene("lr1", ["output.plots=false"])
+    sweep(scene, parse_range("0.9:1.1:0.1"), "up", tmp_path / "m", scheduler="serial")
+    table, _, png = sweep_report.report(scene, tmp_path / "m", "0.9:1.1:0.1", probe=0.95)
+    head, rows = table.splitlines()[0], table.splitlines()[2:]
+    assert "x/L = 0.95" in head and "trough" not in head and png.name == "rao_vs_modal_x0.95.png" and png.exists()
+    assert len(rows) == 3 and all(abs(float(r.split("|")[-2].strip().rstrip("%"))) < 0.05 for r in rows), table
+    insean = load_scene("insean", ["output.plots=false"])
+    sweep(insean, parse_range("0.9:1.3:0.4"), "up", tmp_path / "i", scheduler="serial")
+    table, _, _ = sweep_report.report(insean, tmp_path / "i", "0.9:1.3:0.4", probe=0.99)
+    rows = table.splitlines()[2:]
+    assert len(rows) == 2 and all("left its range" in r and "%" not in r for r in rows), table
 
 
 @pytest.mark.integration
