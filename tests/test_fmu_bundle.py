@@ -79,18 +79,30 @@ def site(tmp_path_factory):
     ("sph", ["run.t_end=0.3", "sph.resolution=4", "run.solvers=['sph']"]),
 ])
 def test_bare_interpreter_runs_the_fmus_bitwise_as_slosh_run(fmus, site, tmp_path, solver, overrides):
-    from cosim.master import SOLVER_FMUS, cosimulate
+    from cosim.master import SOLVER_FMUS
     from fmus.parameters import motion_values
     from scene import load_scene
 
     scene = load_scene("lr1", overrides)
-    cosimulate(scene, fmus, signals_csv=tmp_path / "signals.csv")
     fmu_name, values = SOLVER_FMUS[solver]
     job = {"motion": str(fmus["TankMotion"]), "solver": str(fmus[fmu_name]), "solver_name": solver,
            "motion_parameters": motion_values(scene), "solver_parameters": values(scene, ""),
            "t_end": scene.run.t_end, "dt": scene.run.comm_step}
     (tmp_path / "job.json").write_text(json.dumps(job))
-    r = bare_python(site, "run", tmp_path / "job.json", tmp_path / "bare.csv")
+    # Both runs compared are fresh processes that load the FMU's kernels from numba's cache, which a first run fills:
+    # numba makes other last bits of a parallel fastmath kernel when it compiles it than when it loads it (numba
+    # issue 8085, tests/conftest.py), and this test process may hold kernels it compiled in an earlier test.
+    (tmp_path / "host.json").write_text(json.dumps({"overrides": overrides, "csv": str(tmp_path / "signals.csv"),
+                                                    "fmus": {k: str(v) for k, v in fmus.items()}}))
+    host = ("import json, sys; from pathlib import Path; from cosim.master import cosimulate; "
+            "from scene import load_scene; a = json.load(open(sys.argv[1])); "
+            "cosimulate(load_scene('lr1', a['overrides']), {k: Path(v) for k, v in a['fmus'].items()}, "
+            "signals_csv=a['csv'])")
+    for out in ("warm.csv", "bare.csv"):
+        r = bare_python(site, "run", tmp_path / "job.json", tmp_path / out)
+        assert r.returncode == 0, r.stderr[-2000:]
+    r = subprocess.run([sys.executable, "-c", host, tmp_path / "host.json"], cwd=ROOT, capture_output=True, text=True,
+                       timeout=600)
     assert r.returncode == 0, r.stderr[-2000:]
     bare, ref = (tmp_path / "bare.csv").read_text(), (tmp_path / "signals.csv").read_text()
     assert bare.count("\n") == ref.count("\n") > 10
