@@ -27,7 +27,7 @@ sys.path.insert(0, str(ROOT))
 from cosim.plots import draw_rao, legend_rao  # noqa: E402  (it chooses the Agg backend)
 import matplotlib.pyplot as plt  # noqa: E402
 from scene import load_scene  # noqa: E402
-from studies.rao import VALUES, _csv_rows, parse_range, read_sweep, sweep  # noqa: E402
+from studies.rao import _csv_rows, crest_column, parse_range, read_sweep, sweep  # noqa: E402
 from studies.reproduce import bifurcation  # noqa: E402
 
 
@@ -40,7 +40,7 @@ def report(scene, folder, omega_ratio: str, probe: float = 1.0) -> tuple:
     after) where the folder lacks points between them, or None below 3 points}, png path), for the
     crest at x/L = probe."""
     folder = Path(folder)
-    crest = f"eta_{round(100 * probe):03d}_max"  # rao.csv's column of that probe (studies.rao.VALUES)
+    crest = crest_column(probe)
     with_trough = probe == 1.0  # rao.csv keeps the trough at x/L = 1 only
     _, rows = read_sweep(folder)
     grid = parse_range(omega_ratio)
@@ -93,9 +93,10 @@ def main(argv=None):
     ap.add_argument("--set", action="append", default=[], help="scene overrides, as slosh rao's --set")
     a = ap.parse_args(argv)
     scene = load_scene(a.scene, [*a.set, "output.plots=false"])
-    crests = [float(v[4:7]) / 100 for v in VALUES if v.endswith("_max") and v.startswith("eta_")]
-    if not any(abs(a.probe - x) < 1e-9 for x in crests):
-        ap.error(f"--probe: {a.probe:g} is not one of rao.csv's crests, x/L = {', '.join(f'{x:g}' for x in crests)}")
+    try:
+        crest_column(a.probe)
+    except ValueError as e:
+        ap.error(f"--{e}")
     table, jumps, png = report(scene, a.folder, a.omega_ratio, a.probe)
     print(table)
     for d, j in jumps.items():

@@ -65,7 +65,15 @@ WALL_COLUMNS = ("direction", "omega_ratio", "periods", "wall_s", "host", "finish
 # time [s] over the processes that ran it, the machine, and when it ended (UTC); a twin that did not run has none
 OPTIONAL = {"shared": 0}  # columns that files written before them lack, with their value there
 SHIP_COLUMNS = COLUMNS + _bounded(SHIP_VALUES)
-PROBES = (0.95, 0.99, 1.0)
+PROBES = (0.95, 0.99, 1.0)  # x/L of the crests in VALUES
+
+
+def crest_column(probe: float) -> str:
+    """rao.csv's column of the steady crest at x/L = probe, one of PROBES."""
+    for x in PROBES:
+        if abs(probe - x) < 1e-9:
+            return f"eta_{round(100 * x):03d}_max"
+    raise ValueError(f"probe: {probe:g} is not one of rao.csv's crests, x/L = {', '.join(f'{x:g}' for x in PROBES)}")
 SOLVERS = ("modal", "sph")
 STARTS = ("previous", "rest", "modal")  # where a point starts: see start_of
 MODAL_START_PERIODS = 1000  # most periods of a modal start's own run to steady, whatever --periods (seconds)

@@ -269,7 +269,7 @@ def test_the_sweep_report_of_a_modal_folder_is_the_modal_system_itself(tmp_path)
     assert sweep_report.report(scene, tmp_path / "gap", "0.9:1.3:0.1")[1]["up"][0] == "missing"
 
 
-def test_the_sweep_report_names_a_modal_point_out_of_its_range_and_reads_the_other_probes(tmp_path):
+def test_the_sweep_report_names_a_modal_point_out_of_its_range_and_reads_the_other_probes(tmp_path, capsys):
     """scripts/sweep_report.py --probe: at x/L = 0.95 the lr1 modal folder is
     again 0.0% from the modal RAO, in a table without the trough (rao.csv
     keeps it at x/L = 1 only) and a plot of its own; at INSEAN (A/h = 2.33)
@@ -287,6 +287,9 @@ def test_the_sweep_report_names_a_modal_point_out_of_its_range_and_reads_the_oth
     table, _, _ = sweep_report.report(insean, tmp_path / "i", "0.9:1.3:0.4", probe=0.99)
     rows = table.splitlines()[2:]
     assert len(rows) == 2 and all("left its range" in r and "%" not in r for r in rows), table
+    with pytest.raises(SystemExit):  # a probe rao.csv has no crest for: refused before any work, naming them
+        sweep_report.main(["lr1", str(tmp_path / "m"), "--omega-ratio", "0.9:1.1:0.1", "--probe", "0.5"])
+    assert "--probe: 0.5 is not one of rao.csv's crests, x/L = 0.95, 0.99, 1" in capsys.readouterr().err
 
 
 @pytest.mark.integration
