@@ -25,7 +25,7 @@ SOURCES = {2: HERE / "fmi2_strict.c", 3: HERE / "fmi3_strict.c"}
 PLATFORM = {2: "linux64", 3: "x86_64-linux"}
 MACRO_DEFINES = {"STATE_FUNCTIONS": ("GetFMUState", "SetFMUState", "FreeFMUState", "SerializedFMUStateSize",
                                      "SerializeFMUState", "DeserializeFMUState"),
-                 "TRANSITIONS": ("ExitInitializationMode", "Terminate", "Reset")}
+                 "TRANSITIONS": ("ExitInitializationMode", "Terminate", "Reset", "FreeInstance")}
 VALUE_TYPES = ("Float32", "Float64", "Int8", "UInt8", "Int16", "UInt16", "Int32", "UInt32", "Int64", "UInt64",
                "Boolean", "String", "Binary", "Clock")  # FMI 3.0: one get and one set function each
 TYPES = {"Real": "Real", "Integer": "Integer", "Boolean": "Boolean", "String": "String", "Enumeration": "Integer"}

@@ -83,15 +83,6 @@ fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, f
     return NULL;
 }
 
-void fmi2FreeInstance(fmi2Component c) {
-    Instance *s = c;
-    if (!s) return;
-    R.FreeInstance(s->real);
-    free(s->vars.v);
-    free(s);
-    instance_freed();
-}
-
 fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean on, size_t n, const fmi2String categories[]) {
     return R.SetDebugLogging(((Instance *)c)->real, on, n, categories);
 }
@@ -113,7 +104,7 @@ fmi2Status fmi2EnterInitializationMode(fmi2Component c) {
     return st;
 }
 
-TRANSITIONS(fmi2, fmi2Component) /* strict_common.h: ExitInitializationMode, Terminate, Reset */
+TRANSITIONS(fmi2, fmi2Component) /* strict_common.h: ExitInitializationMode, Terminate, Reset, FreeInstance */
 
 
 

@@ -78,15 +78,6 @@ fmi3Instance fmi3InstantiateScheduledExecution(fmi3String name, fmi3String token
     return NULL;
 }
 
-void fmi3FreeInstance(fmi3Instance c) {
-    Instance *s = c;
-    if (!s) return;
-    R.FreeInstance(s->real);
-    free(s->vars.v);
-    free(s);
-    instance_freed();
-}
-
 fmi3Status fmi3EnterInitializationMode(fmi3Instance c, fmi3Boolean tolDefined, fmi3Float64 tol, fmi3Float64 start,
                                        fmi3Boolean stopDefined, fmi3Float64 stop) {
     Instance *s = c;
@@ -99,7 +90,7 @@ fmi3Status fmi3EnterInitializationMode(fmi3Instance c, fmi3Boolean tolDefined, f
     return st;
 }
 
-TRANSITIONS(fmi3, fmi3Instance) /* strict_common.h: ExitInitializationMode, Terminate, Reset */
+TRANSITIONS(fmi3, fmi3Instance) /* strict_common.h: ExitInitializationMode, Terminate, Reset, FreeInstance */
 
 
 

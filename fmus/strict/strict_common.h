@@ -303,7 +303,8 @@ static void echo(const char *instance, const char *msg) {
         return 1;                                                                                           \
     }
 
-/* fmiXExitInitializationMode, fmiXTerminate and fmiXReset of both versions: the phase changes they make. */
+/* fmiXExitInitializationMode, fmiXTerminate and fmiXReset of both versions: the phase changes they make;
+ * fmiXFreeInstance: frees the instance, and pythonfmu's interpreter state after the last one (instance_freed). */
 #define TRANSITIONS(P, I)                                                                                   \
     P##Status P##ExitInitializationMode(I c) {                                                              \
         Instance *s = c;                                                                                    \
@@ -330,4 +331,12 @@ static void echo(const char *instance, const char *msg) {
             s->time = s->start = 0.0;                                                                       \
         }                                                                                                   \
         return st;                                                                                          \
+    }                                                                                                       \
+    void P##FreeInstance(I c) {                                                                             \
+        Instance *s = c;                                                                                    \
+        if (!s) return;                                                                                     \
+        R.FreeInstance(s->real);                                                                            \
+        free(s->vars.v);                                                                                    \
+        free(s);                                                                                            \
+        instance_freed();                                                                                   \
     }
