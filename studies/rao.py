@@ -27,7 +27,9 @@ Nothing lost: each finished point is appended to rao.csv at once (its final
 state to states/ first, for the next point of its chain); a rerun with the
 same folder skips the finished points and continues each chain from its
 last state. An SPH point in progress keeps a checkpoint of its last whole
-period (PointCheckpoint), so that a rerun goes on from that period. At the
+period (PointCheckpoint), so that a rerun goes on from that period; a
+finished one leaves its per-period values in series/<key>.csv, the series
+its value and interval were analysed from. At the
 end rao.csv is rewritten in a fixed order, so an interrupted and resumed
 sweep ends with the same file as an uninterrupted one. With both branches
 and the modal start, a frequency whose two modal starts agree is one SPH
@@ -313,6 +315,8 @@ def compute_point(spec: PointSpec, previous=None, should_stop=None, on_period=No
         row.update({name: float(v), name + "_lo": float(lo), name + "_hi": float(hi)})
     row.update({"valid": int(worst == 0), "periods": len(obs), "periods_used": int(used), "steady": int(is_steady),
                 "shared": 0, "wall_s": ran + time.perf_counter() - began})  # wall_s goes to walls.csv, not rao.csv
+    if stochastic:  # (to series/, not rao.csv) the per-period values the row was analysed from
+        row["series"] = np.array(obs, dtype=float).reshape(len(obs), len(names))
     if spec.start == "modal":  # the chain goes on from the modal state; the SPH state rides along
         return row, (None if modal_y is None else {**stepper.state(), "y": modal_y})
     return row, (None if worst == fatal else stepper.state())
@@ -472,6 +476,7 @@ class SweepFolder:
                 raise SweepMismatch(f"--out: {self.dir} holds {diff}; use another --out, or --force to start over")
             self.csv.unlink(missing_ok=True)
             shutil.rmtree(self.states, ignore_errors=True)
+            shutil.rmtree(self.dir / "series", ignore_errors=True)
         self.states.mkdir(parents=True, exist_ok=True)
         self.ident.write_text(json.dumps(identity, indent=1, sort_keys=True))
 
@@ -499,7 +504,20 @@ class SweepFolder:
             _append(self.walls, WALL_COLUMNS, {"direction": key[0], "omega_ratio": key[1], "periods": row["periods"],
                                                "wall_s": f"{row['wall_s']:.1f}", "host": socket.gethostname(),
                                                "finished": time.strftime("%Y-%m-%d %H:%M", time.gmtime())})
+        if "series" in row:
+            self.write_series(key, row["series"])
         self.checkpoint(key).clear()
+
+    def series_path(self, key) -> Path:
+        return self.dir / "series" / f"{key[0]}_{key[1]}.csv"
+
+    def write_series(self, key, series) -> None:
+        """series/<key>.csv: one line per period, VALUES (+ SHIP_VALUES) [m, rad], exact floats."""
+        names = VALUES + (SHIP_VALUES if self.columns == SHIP_COLUMNS else ())
+        lines = ["period," + ",".join(names)] + [f"{i + 1}," + ",".join(repr(float(v)) for v in o)
+                                                  for i, o in enumerate(series)]
+        self.series_path(key).parent.mkdir(exist_ok=True)
+        write_atomic(self.series_path(key), ("\n".join(lines) + "\n").encode())
 
     def rewrite(self, rows) -> None:
         tmp = self.csv.with_suffix(".tmp")
@@ -654,7 +672,7 @@ def _sweep_into(folder, scene, ratios, direction, solver, n_periods, window, tol
 
     def record(key, row, state):
         folder.record(key, row, state)
-        done[key] = {k: v for k, v in row.items() if k != "wall_s"}
+        done[key] = {k: v for k, v in row.items() if k not in ("wall_s", "series")}
         progress.update(len(done), work=work())
 
     def finish(spec, result):
@@ -746,6 +764,8 @@ def merge(out_dir, sources) -> list:
                         state = part.load_state(key)
                         if state is not None:
                             write_atomic(out._state_path(key), pack(state))
+                        if part.series_path(key).exists():
+                            write_atomic(out.series_path(key), part.series_path(key).read_bytes())
                         rows[key], origin[key] = row, src
             finally:
                 part.close()

@@ -174,6 +174,8 @@ def test_a_stopped_sph_point_goes_on_from_its_last_whole_period(tmp_path):
     spec = chains(scene, np.array([1.02]), "up", "sph", 4, 1, 0.02, start="modal")[0][0]
     row, state = compute_point(spec)
     assert row.pop("wall_s") > 0.0  # (the point's wall time [s], for walls.csv)
+    series = row.pop("series")  # (its values period by period, for series/)
+    assert series.shape == (4, len(rao.VALUES)) and rao._stochastic_row(list(series), 1)[0][2][0] == row["eta_100_max"]
     ck = PointCheckpoint(tmp_path / "p.partial.npz")
     with pytest.raises(_Stopped):
         compute_point(spec, should_stop=lambda: ck.periods() >= 2, checkpoint=ck)
@@ -181,6 +183,7 @@ def test_a_stopped_sph_point_goes_on_from_its_last_whole_period(tmp_path):
     seen = []
     again, state_again = compute_point(spec, on_period=seen.append, checkpoint=ck)
     resumed_wall = again.pop("wall_s")
+    assert np.array_equal(again.pop("series"), series)  # its periods before the stop are in it
     assert len(seen) == 2 and repr(again) == repr(row)  # (repr: NaN bounds before MIN_PERIODS)
     assert np.array_equal(state_again["S"], state["S"]) and np.array_equal(state_again["y"], state["y"])
 
@@ -195,6 +198,9 @@ def test_a_stopped_sph_point_goes_on_from_its_last_whole_period(tmp_path):
     walls = rows_of(tmp_path / "c" / "walls.csv")  # its wall time, over both processes' periods
     assert [(w["direction"], w["omega_ratio"], w["periods"]) for w in walls] == [("up", "1.02", "4")]
     assert 0.0 < float(walls[0]["wall_s"]) and resumed_wall > 0.0
+    kept = rows_of(tmp_path / "c" / "series" / "up_1.02.csv")  # the series of the row, period by period, exact
+    assert [int(k["period"]) for k in kept] == [1, 2, 3, 4]
+    assert np.array_equal([[float(k[n]) for n in rao.VALUES] for k in kept], series)
 
 
 def test_the_branches_share_an_sph_point_where_their_modal_starts_agree(tmp_path, monkeypatch):
