@@ -14,12 +14,18 @@ its range" where the modal point is not valid; it is left out of the plot
 too). The modal RAO is swept here over the whole --omega-ratio range with
 continuation on both branches (the chains the SPH's modal starts came
 from), at the modal defaults (300 periods, tol
-0.005). Crests and troughs are from each period's mean level in both."""
+0.005). Crests and troughs are from each period's mean level in both.
+
+Where the folder keeps its points' series (DIR/series/, SPH points), it
+also draws them, period by period: the mean level at the probe and the
+crest from it, one line a point (DIR/series_x<probe>.png)."""
 
 import argparse
 import sys
 import tempfile
 from pathlib import Path
+
+import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -27,7 +33,7 @@ sys.path.insert(0, str(ROOT))
 from cosim.plots import draw_rao, legend_rao  # noqa: E402  (it chooses the Agg backend)
 import matplotlib.pyplot as plt  # noqa: E402
 from scene import load_scene  # noqa: E402
-from studies.rao import _csv_rows, crest_column, parse_range, read_sweep, sweep  # noqa: E402
+from studies.rao import _csv_rows, crest_column, parse_range, read_series, read_sweep, sweep  # noqa: E402
 from studies.reproduce import bifurcation  # noqa: E402
 
 
@@ -84,6 +90,38 @@ def report(scene, folder, omega_ratio: str, probe: float = 1.0) -> tuple:
     return "\n".join(lines), jumps, png
 
 
+def draw_series(scene, folder, probe: float = 1.0):
+    """(png path, keys drawn) of DIR/series_x<probe>.png: per period, the mean
+    level [mm] at x/L = probe and the crest [mm] from it, for each point with
+    a series; None where the folder keeps none."""
+    folder = Path(folder)
+    series = read_series(folder)
+    if not series:
+        return None
+    crest = crest_column(probe)
+    mean = crest.replace("_max", "_mean")
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(10, 7), sharex=True)
+    colours = plt.cm.viridis(np.linspace(0.0, 0.9, len(series)))
+    keys = sorted(series, key=lambda k: (k[0], float(k[1])))
+    for key, colour in zip(keys, colours):
+        s = series[key]
+        k = s["period"]
+        top.plot(k, 1e3 * s[mean], lw=0.9, color=colour, label=f"{key[0]} {key[1]}")
+        bottom.plot(k, 1e3 * s[crest], lw=0.9, color=colour)
+    top.set_ylabel(f"period mean of eta at x/L = {probe:g} [mm]")
+    bottom.set_ylabel(f"crest from it at x/L = {probe:g} [mm]")
+    bottom.set_xlabel("period")
+    top.set_title(f"{scene.name}: {folder.name}, each point period by period")
+    for ax in (top, bottom):
+        ax.grid(alpha=0.3)
+    top.legend(fontsize="small", ncol=4, title="branch, omega/omega_r")
+    fig.tight_layout()
+    png = folder / f"series_x{probe:g}.png"
+    fig.savefig(png, dpi=110)
+    plt.close(fig)
+    return png, keys
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("scene")
@@ -104,6 +142,9 @@ def main(argv=None):
                  f"{j[2]:g}" if j[0] == "missing" else f"between {j[0]:g} and {j[1]:g}")
         print(f"jump along the {d} branch: {where}")
     print(f"wrote {png}")
+    drawn = draw_series(scene, a.folder, a.probe)
+    if drawn is not None:
+        print(f"wrote {drawn[0]} ({len(drawn[1])} points' series)")
 
 
 if __name__ == "__main__":

@@ -408,6 +408,18 @@ def read_sweep(folder) -> tuple:
     return ident, list(_finished_rows(folder / "rao.csv", columns).values())
 
 
+def read_series(folder) -> dict:
+    """key (direction, ratio) -> {column: per-period values} of the SPH points
+    of a sweep folder that keep their series (series/<key>.csv, written by
+    SweepFolder.write_series), read without taking its lock."""
+    out = {}
+    for path in sorted(Path(folder).glob("series/*.csv")):
+        direction, ratio = path.stem.split("_", 1)
+        rows = _csv_rows(path)
+        out[(direction, ratio)] = {k: np.array([float(r[k]) for r in rows]) for k in (rows[0] if rows else {})}
+    return out
+
+
 class SweepMismatch(ValueError):
     """The folder holds a sweep of another scene or with other settings."""
 

@@ -298,6 +298,22 @@ def test_the_sweep_report_names_a_modal_point_out_of_its_range_and_reads_the_oth
     assert "--probe: 0.5 is not one of rao.csv's crests, x/L = 0.95, 0.99, 1" in capsys.readouterr().err
 
 
+def test_a_points_series_reads_back_exactly_and_is_drawn(tmp_path):
+    """series/<key>.csv (SweepFolder.write_series) reads back bit for bit
+    (read_series), and scripts/sweep_report.py draws each point that keeps
+    one, per period; a folder without series draws nothing."""
+    series = np.random.default_rng(1).normal(size=(5, len(rao.VALUES))) * 1e-3
+    with rao.SweepFolder(tmp_path / "s", {"scene": "insean"}) as folder:
+        folder.write_series(("up", "1.02"), series)
+    got = rao.read_series(tmp_path / "s")
+    assert list(got) == [("up", "1.02")] and np.array_equal(got[("up", "1.02")]["period"], [1, 2, 3, 4, 5])
+    assert np.array_equal(np.column_stack([got[("up", "1.02")][n] for n in rao.VALUES]), series)
+    sweep_report, scene = _sweep_report(), load_scene("insean", ["output.plots=false"])
+    png, keys = sweep_report.draw_series(scene, tmp_path / "s", 0.99)
+    assert keys == [("up", "1.02")] and png.name == "series_x0.99.png" and png.stat().st_size > 10_000
+    assert sweep_report.draw_series(scene, tmp_path / "empty", 0.99) is None
+
+
 @pytest.mark.integration
 def test_sweep_runs_where_numba_may_use_fewer_threads_than_there_are_cores(tmp_path):
     """A sweep in a shell with NUMBA_NUM_THREADS=1 (fewer than the cores):
