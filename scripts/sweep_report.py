@@ -16,8 +16,10 @@ continuation on both branches (the chains the SPH's modal starts came
 from), at the modal defaults (300 periods, tol
 0.005). Crests and troughs are from each period's mean level in both.
 
-Where the folder keeps its points' series (DIR/series/, SPH points), it
-also draws them, period by period: the mean level at the probe and the
+Where the folder keeps its points' series (DIR/series/, SPH points), the
+table also gives the mean of each such point's last 10 periods (the fitted
+limit of a point that is not steady extrapolates its drift), and the
+script draws the series, period by period: the mean level at the probe and the
 crest from it, one line a point (DIR/series_x<probe>.png)."""
 
 import argparse
@@ -37,6 +39,9 @@ from studies.rao import _csv_rows, crest_column, parse_range, read_series, read_
 from studies.reproduce import bifurcation  # noqa: E402
 
 
+LAST = 10  # periods: the mean of a point's last periods, beside its fitted limit, where its series is kept
+
+
 def _order(r):
     return (r["direction"] != "up", r["omega_ratio"] if r["direction"] == "up" else -r["omega_ratio"])
 
@@ -54,14 +59,18 @@ def report(scene, folder, omega_ratio: str, probe: float = 1.0) -> tuple:
         modal = sweep(scene, grid, "both", tmp, solver="modal", scheduler="serial")
     ref = {(m["direction"], f"{m['omega_ratio']:.6g}"): m for m in modal}
     walls = {(w["direction"], w["omega_ratio"]): w for w in _csv_rows(folder / "walls.csv")}
-    head = [f"crest at x/L = {probe:g} [mm] (95% interval)", *(["trough [mm]"] if with_trough else []), "periods",
+    series = read_series(folder)
+    last = [f"mean of its last {LAST} periods [mm]"] if series else []
+    head = [f"crest at x/L = {probe:g} [mm] (95% interval)", *last, *(["trough [mm]"] if with_trough else []), "periods",
             "steady", "wall", "modal crest" + (" / trough" if with_trough else "") + " [mm]", "against modal"]
     lines = ["| omega/omega_r | branch | " + " | ".join(head) + " |", "| --- " * (len(head) + 2) + "|"]
     for r in sorted(rows, key=_order):
         key = (r["direction"], f"{r['omega_ratio']:.6g}")
         m, w = ref.get(key), walls.get(key)
         cols = [crest, "eta_100_min"] if with_trough else [crest]
-        cells = [f"{1e3 * r[crest]:.3f} ({1e3 * r[crest + '_lo']:.3f} - {1e3 * r[crest + '_hi']:.3f})",
+        run = series.get(key if not r["shared"] else ({"up": "down", "down": "up"}[key[0]], key[1]))
+        tail = [f"{1e3 * run[crest][-LAST:].mean():.3f}" if run is not None else ""] if series else []
+        cells = [f"{1e3 * r[crest]:.3f} ({1e3 * r[crest + '_lo']:.3f} - {1e3 * r[crest + '_hi']:.3f})", *tail,
                  *([f"{1e3 * r['eta_100_min']:.3f}"] if with_trough else []), str(r["periods"]),
                  "yes" if r["steady"] else "no", "" if w is None else f"{float(w['wall_s']) / 60:.0f} min"]
         if m is None:

@@ -299,16 +299,22 @@ def test_the_sweep_report_names_a_modal_point_out_of_its_range_and_reads_the_oth
 
 
 def test_a_points_series_reads_back_exactly_and_is_drawn(tmp_path):
-    """series/<key>.csv (SweepFolder.write_series) reads back bit for bit
-    (read_series), and scripts/sweep_report.py draws each point that keeps
-    one, per period; a folder without series draws nothing."""
+    """series/<key>.csv (written with its point's row) reads back bit for bit
+    (read_series); scripts/sweep_report.py gives the mean of the point's last
+    periods beside its fitted limit, and draws each point that keeps a
+    series, per period; a folder without series draws nothing."""
     series = np.random.default_rng(1).normal(size=(5, len(rao.VALUES))) * 1e-3
+    row = {c: (0.02 if rao._real(c) else 0) for c in rao.COLUMNS}
+    row.update({"omega_ratio": 1.02, "direction": "up", "periods": 5, "series": series})
     with rao.SweepFolder(tmp_path / "s", {"scene": "insean"}) as folder:
-        folder.write_series(("up", "1.02"), series)
+        folder.record(("up", "1.02"), row, None)
     got = rao.read_series(tmp_path / "s")
     assert list(got) == [("up", "1.02")] and np.array_equal(got[("up", "1.02")]["period"], [1, 2, 3, 4, 5])
     assert np.array_equal(np.column_stack([got[("up", "1.02")][n] for n in rao.VALUES]), series)
     sweep_report, scene = _sweep_report(), load_scene("insean", ["output.plots=false"])
+    table = sweep_report.report(scene, tmp_path / "s", "1.02:1.02:0.04", probe=0.99)[0].splitlines()
+    assert "mean of its last 10 periods [mm]" in table[0].split("|")[4]
+    assert table[2].split("|")[3:5] == [" 20.000 (20.000 - 20.000) ", f" {1e3 * series[:, 1].mean():.3f} "], table
     png, keys = sweep_report.draw_series(scene, tmp_path / "s", 0.99)
     assert keys == [("up", "1.02")] and png.name == "series_x0.99.png" and png.stat().st_size > 10_000
     assert sweep_report.draw_series(scene, tmp_path / "empty", 0.99) is None
