@@ -3,8 +3,10 @@ scene's ramp, as `slosh rao` starts a point whose modal system leaves its
 range), with probes across the whole tank. Per period it records the period
 mean of eta at each probe and the liquid's volume level
 (SPHPeriods.level: sum m/rho per unit breadth over L, minus the depth). A
-level that rises at every probe and in the volume is the density falling; one
-that rises at the walls and falls in the middle is liquid moving. One JSON
+level that rises at every probe and in the volume is the density falling;
+one that rises at every probe while the volume holds is the particles
+spreading apart (the probes read the Shepard fraction); one that rises at
+the walls and falls in the middle is liquid moving. One JSON
 file in --out, rewritten every period; --report prints the Markdown table of
 the records in --out (the period means over blocks of periods, and the
 crest from the mean level at x/L = 0.95 and 0.99 where the record keeps

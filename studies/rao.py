@@ -68,6 +68,11 @@ WALL_COLUMNS = ("direction", "omega_ratio", "periods", "wall_s", "host", "finish
 OPTIONAL = {"shared": 0}  # columns that files written before them lack, with their value there
 SHIP_COLUMNS = COLUMNS + _bounded(SHIP_VALUES)
 PROBES = (0.95, 0.99, 1.0)  # x/L of the crests in VALUES
+SOLVERS = ("modal", "sph")
+STARTS = ("previous", "rest", "modal")  # where a point starts: see start_of
+MODAL_START_PERIODS = 1000  # most periods of a modal start's own run to steady, whatever --periods (seconds)
+PERIODIC_TOL = 5e-3  # default --tol of the modal and ship sweeps: 0.5% of the amplitude from the periodic state
+SPH_TOL = 0.02       # default --tol of an SPH sweep: the 95% half-width, 2% of the crest (docs/steady.md)
 
 
 def crest_column(probe: float) -> str:
@@ -76,11 +81,6 @@ def crest_column(probe: float) -> str:
         if abs(probe - x) < 1e-9:
             return f"eta_{round(100 * x):03d}_max"
     raise ValueError(f"probe: {probe:g} is not one of rao.csv's crests, x/L = {', '.join(f'{x:g}' for x in PROBES)}")
-SOLVERS = ("modal", "sph")
-STARTS = ("previous", "rest", "modal")  # where a point starts: see start_of
-MODAL_START_PERIODS = 1000  # most periods of a modal start's own run to steady, whatever --periods (seconds)
-PERIODIC_TOL = 5e-3  # default --tol of the modal and ship sweeps: 0.5% of the amplitude from the periodic state
-SPH_TOL = 0.02       # default --tol of an SPH sweep: the 95% half-width, 2% of the crest (docs/steady.md)
 
 
 def parse_range(text: str):
