@@ -71,13 +71,20 @@ def _host_env_or_skip():
         pytest.skip(f"no C host here: {exc}")
 
 
+def _ecos_tmp(env, tmp_path) -> dict:
+    """env with TMPDIR in the test's folder: ecos unpacks the archive and its
+    FMUs into ecos_* folders there and leaves them (the CLI its ecos_ssp_*,
+    and ECOSPY below exits before ecos cleans up)."""
+    return {**env, "TMPDIR": str(tmp_path)}
+
+
 @pytest.mark.integration
 def test_the_ecos_command_line_runs_the_archive_like_slosh_jacobi(reference, tmp_path):
     ssp, ref = reference
     _host_env_or_skip()
     r = subprocess.run([sys.executable, "-m", "slosh.cli", "host-env", "ecos", "simulate", "--path", str(ssp),
                         "--parameterSet", "lr1", "--stopTime", "2", "--stepSize", "0.01", "-l", "warn"],
-                       cwd=tmp_path, capture_output=True, text=True, timeout=300)
+                       cwd=tmp_path, capture_output=True, text=True, timeout=300, env=_ecos_tmp(os.environ, tmp_path))
     assert r.returncode == 0, r.stdout[-1000:] + r.stderr[-2000:]  # no crash at exit either
     rows = list(csv.reader(open(tmp_path / "lr1.csv"), skipinitialspace=True))
     col = {h.split("[")[0].replace("::", "."): i for i, h in enumerate(rows[0])}
@@ -112,11 +119,12 @@ os._exit(0)
 
 
 @pytest.mark.integration
-def test_the_ecos_engine_through_its_c_api_agrees_to_1e_9(reference):
+def test_the_ecos_engine_through_its_c_api_agrees_to_1e_9(reference, tmp_path):
     ssp, ref = reference
     env, _ = _host_env_or_skip()
     r = subprocess.run([sys.executable, "-c", ECOSPY, str(ssp), json.dumps(COMPARED)], capture_output=True,
-                       text=True, timeout=300, env={**os.environ, "LD_LIBRARY_PATH": env.get("LD_LIBRARY_PATH", "")})
+                       text=True, timeout=300,
+                       env=_ecos_tmp({**os.environ, "LD_LIBRARY_PATH": env.get("LD_LIBRARY_PATH", "")}, tmp_path))
     assert r.returncode == 0, r.stderr[-2000:]
     got = np.array(json.loads(r.stdout.splitlines()[-1]))
     want = np.array([[float(x) for x in ref[n]] for n in COMPARED]).T
