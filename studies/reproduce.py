@@ -51,7 +51,7 @@ FULL = Settings("full", 20.0, 64,
                  20.0, (2000, 400), 120.0, 12, committed=True)
 
 DATA = Path(__file__).resolve().parents[1] / "docs" / "data"  # a clone's committed sweeps (not in an installed wheel)
-COMMITTED = {"lr1": "lr1-sph-rao-h10-mirror", "insean": "insean-sph-rao-h6"}  # scene -> its SPH sweep folder
+COMMITTED = {"lr1": "lr1-sph-rao-h10-mirror", "insean": "insean-sph-rao-h6-shifting"}  # scene -> its SPH sweep folder
 
 
 def committed_sph(name, data=None):
@@ -80,9 +80,9 @@ def committed_sph(name, data=None):
                                 capture_output=True, text=True, timeout=30).stdout.strip() or "not committed"
     except (OSError, subprocess.SubprocessError):
         commit = "not committed"
-    res = ident.get("sph.resolution")
-    label = f"SPH h/dx = {res:g}"
-    source = (f"docs/data/{folder.name}: h/dx = {res:g}, walls {ident.get('sph.walls')}, "
+    res, shifting = ident.get("sph.resolution"), ", shifting" if ident.get("sph.shifting") else ""
+    label = f"SPH h/dx = {res:g}{shifting}"
+    source = (f"docs/data/{folder.name}: h/dx = {res:g}, walls {ident.get('sph.walls')}{shifting}, "
               f"{len(rows)} points (--periods {ident.get('--periods')}), {commit}")
     return rows, label, source
 

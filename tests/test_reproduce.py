@@ -58,6 +58,13 @@ def test_full_takes_a_committed_sph_sweep_and_names_it(tmp_path, monkeypatch):
     assert label == "SPH h/dx = 3" and len(rows) == 1 and rows[0]["omega_ratio"] == 0.9
     assert f"docs/data/{rp.COMMITTED['lr1']}: h/dx = 3, walls ghosts, 1 points (--periods 3)" in source
     assert rp.committed_sph("lr2", data) is None and rp.committed_sph("insean", data) is None
+    # a sweep with particle shifting says so in the legend and the source
+    settings_file = data / rp.COMMITTED["lr1"] / "part-up" / "sweep.json"
+    ident = json.loads(settings_file.read_text())
+    settings_file.write_text(json.dumps({**ident, "sph.shifting": True}))
+    _, label_s, source_s = rp.committed_sph("lr1", data)
+    assert label_s == "SPH h/dx = 3, shifting" and "h/dx = 3, walls ghosts, shifting, 1 points" in source_s
+    settings_file.write_text(json.dumps(ident))
 
     settings = replace(rp.QUICK, name="full", modal_ratios={"lr1": (0.9, 1.0, 0.1)}, modal_periods=20, committed=True)
     metrics, times = [], {}
