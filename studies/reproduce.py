@@ -80,7 +80,8 @@ def committed_sph(name, data=None):
                                 capture_output=True, text=True, timeout=30).stdout.strip() or "not committed"
     except (OSError, subprocess.SubprocessError):
         commit = "not committed"
-    res, shifting = ident.get("sph.resolution"), ", shifting" if ident.get("sph.shifting") else ""
+    res = ident.get("sph.resolution")
+    shifting = ", shifting" if ident.get("sph.shifting") else ""
     label = f"SPH h/dx = {res:g}{shifting}"
     source = (f"docs/data/{folder.name}: h/dx = {res:g}, walls {ident.get('sph.walls')}{shifting}, "
               f"{len(rows)} points (--periods {ident.get('--periods')}), {commit}")
