@@ -241,15 +241,17 @@ def ssp(scene, path) -> Path:
         return write_ssp(scene, Path(path), build(tmp, [fmu for _, fmu, _ in instances(scene)]))
 
 
-def reproduce(full=False, out="out/reproduce", scheduler="local") -> dict:
+def reproduce(full=False, out="out/reproduce", scheduler="local", figures=None) -> dict:
     """The paper's figures 3-13 and report.md (what ``slosh reproduce`` does),
-    QUICK or FULL (docs/reproduce.md); returns {"files": [...], ...} as studies.reproduce.reproduce."""
-    from studies.reproduce import FULL, QUICK
+    QUICK or FULL (docs/reproduce.md); returns {"files": [...], ...} as studies.reproduce.reproduce.
+    figures: some of the numbers 3-13, as a list or "3,10,11" (default all); ValueError otherwise."""
+    from studies.reproduce import FULL, QUICK, parse_figures
     from studies.reproduce import reproduce as make
 
+    wanted = parse_figures(figures)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    return make(FULL if full else QUICK, out, scheduler)
+    return make(FULL if full else QUICK, out, scheduler, wanted)
 
 
 def build_fmus(out, names=None, fmi=2) -> dict:

@@ -275,10 +275,13 @@ def cmd_reproduce(args):
     """The paper's figures 3-13 and report.md (QUICK by default, FULL with --full)."""
     from slosh.api import reproduce
 
+    from studies.reproduce import parse_figures
+
     _check_scheduler(args.scheduler)
+    figures = parse_figures(args.figures)
     out = _out(args, ("report.md",), Path("out/reproduce"))
     t0 = time.perf_counter()
-    res = reproduce(args.full, out, args.scheduler)
+    res = reproduce(args.full, out, args.scheduler, figures)
     print(f"wrote {len(res['files'])} figures and {out / 'report.md'} in "
           f"{time.perf_counter() - t0:.0f} s")
 
@@ -392,6 +395,7 @@ def build_parser():
     mode = q.add_mutually_exclusive_group()
     mode.add_argument("--quick", action="store_true", help="coarse settings, minutes (the default)")
     mode.add_argument("--full", action="store_true", help="production settings (hours to days, see README)")
+    q.add_argument("--figures", help="the figures to make, e.g. 3,10,11 (default: all of 3-13)")
     q.add_argument("--out", help="folder (default: out/reproduce)")
     q.add_argument("--scheduler", default="local", help="Dask: 'local', 'serial' or a scheduler address")
     q.set_defaults(fn=cmd_reproduce)

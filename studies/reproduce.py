@@ -50,6 +50,25 @@ FULL = Settings("full", 20.0, 64,
                  "insean": tuple(np.round(np.arange(0.9, 1.501, 0.04), 3))}, 100, 5,
                  20.0, (2000, 400), 120.0, 12, committed=True)
 
+FIGURES = tuple(range(3, 14))  # the paper's figures that reproduce makes
+
+
+def parse_figures(value):
+    """--figures "3,10,11" (or [3, 10, 11]) -> (3, 10, 11); None or "" -> every
+    figure. ValueError (one line, naming the option) for a number outside FIGURES."""
+    if value is None or value == "":
+        return FIGURES
+    try:
+        wanted = sorted({int(v) for v in (value.split(",") if isinstance(value, str) else value)})
+    except (TypeError, ValueError):
+        raise ValueError(f"--figures: = {value!r} is not a list of figure numbers: allowed "
+                         f"{FIGURES[0]}-{FIGURES[-1]}, comma-separated") from None
+    bad = [n for n in wanted if n not in FIGURES]
+    if bad:
+        raise ValueError(f"--figures: {bad[0]} is out of range: allowed {FIGURES[0]}-{FIGURES[-1]}")
+    return tuple(wanted)
+
+
 DATA = Path(__file__).resolve().parents[1] / "docs" / "data"  # a clone's committed sweeps (not in an installed wheel)
 COMMITTED = {"lr1": "lr1-sph-rao-h10-mirror", "insean": "insean-sph-rao-h6-shifting"}  # scene -> its SPH sweep folder
 
@@ -129,7 +148,7 @@ def _rao(name, settings, out, scheduler, metrics, times):
                             "-" if b is None else f"{b[0]:.3g} -> {b[1]:.3g}"))
         metrics.append((name, solver, "points not steady / out of range",
                         f"{sum(1 - r['steady'] for r in rows)} / {sum(1 - r['valid'] for r in rows)} of {len(rows)}"))
-    by_key = {(r["direction"], round(r["omega_ratio"], 6)): r for r in modal}
+    by_key = {(r["direction"], round(r["omega_ratio"], 6)): r for r in modal if r["valid"]}  # in range only
     for col in ("eta_100_max", "eta_099_max", "eta_095_max"):
         diffs = [s[col] / by_key[(s["direction"], round(s["omega_ratio"], 6))][col] - 1 for s in sph
                  if (s["direction"], round(s["omega_ratio"], 6)) in by_key and s["valid"]]
@@ -231,13 +250,29 @@ def _caption(scene, settings, what, particles=None):
     return s
 
 
-def reproduce(settings: Settings, out_dir, scheduler="local") -> dict:
+def reproduce(settings: Settings, out_dir, scheduler="local", figures=FIGURES) -> dict:
+    """The figures numbered in `figures` (parse_figures), report.md and
+    report.json on what they computed."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    metrics, times, files = [], {}, {}
+    metrics, times, files, bores = [], {}, {}, {}
+    want = {f"fig{n:02d}" for n in figures}
+    for section, figs in SECTIONS:
+        if want & set(figs):
+            section(settings, out, scheduler, want, metrics, times, files, bores)
+    report = _report(settings, files, metrics, times) + (_bore_report(settings, bores) if bores else "")
+    (out / "report.md").write_text(report)
+    (out / "report.json").write_text(json.dumps({"settings": asdict(settings), "metrics": metrics,
+                                                 "wall_s": times, "files": {k: str(v) for k, v in files.items()}},
+                                                indent=2, default=str))
+    return {"files": files, "metrics": metrics, "times": times}
 
-    # Figs. 3 and 6: RAO at x/L = 1, L&R configurations 1 and 2
+
+def _rao_lr(settings, out, scheduler, want, metrics, times, files, bores):
+    """Figs. 3 and 6: RAO at x/L = 1, L&R configurations 1 and 2."""
     for name, fig in (("lr1", "fig03"), ("lr2", "fig06")):
+        if fig not in want:
+            continue
         scene, modal, (sph, label, source) = _rao(name, settings, out, scheduler, metrics, times)
         files[fig] = figures.rao(
             out / f"{fig}_rao_{name}.png", f"{name}: response amplitude operator at x/L = 1",
@@ -245,13 +280,19 @@ def reproduce(settings: Settings, out_dir, scheduler="local") -> dict:
             _caption(scene, settings, f"modal <= {settings.modal_periods} periods a point; SPH: {source}"))
         times[fig] = times[f"rao {name}"]
 
-    # Figs. 4 and 5: lr1 snapshots at omega/omega_r = 1.02 and 1.08
+
+def _snapshots_lr1(settings, out, scheduler, want, metrics, times, files, bores):
+    """Figs. 4 and 5: lr1 snapshots at omega/omega_r = 1.02 and 1.08."""
     for ratio, fig in ((1.02, "fig04"), (1.08, "fig05")):
+        if fig not in want:
+            continue
         files[fig], run, scene = _snapshot_case("lr1", ratio, fig, settings, out, times)
         metrics.append(("lr1", "sph vs modal", f"surface profile RMS difference / h, omega/omega_r = {ratio}",
                         _profile_metric(run["snaps"], scene.fluid.depth)))
 
-    # Fig. 7: subharmonic beating, lr2 at omega/omega_r = 0.99, x/L = 0.95
+
+def _beating_lr2(settings, out, scheduler, want, metrics, times, files, bores):
+    """Fig. 7: subharmonic beating, lr2 at omega/omega_r = 0.99, x/L = 0.95."""
     t0 = time.perf_counter()
     scene = _scene("lr2", settings, ["motion.sway.omega_ratio=0.99"])
     T = 2 * math.pi / scene.motion.sway.omega
@@ -266,7 +307,9 @@ def reproduce(settings: Settings, out_dir, scheduler="local") -> dict:
                     _modulation(long_modal, T, scene.motion.ramp_duration)))
     times["fig07"] = time.perf_counter() - t0
 
-    # Figs. 8 and 9: general 2D motion
+
+def _general2d(settings, out, scheduler, want, metrics, times, files, bores):
+    """Figs. 8 and 9: general 2D motion (both figures come from one run)."""
     t0 = time.perf_counter()
     scene = _scene("general2d", settings)
     T = 2 * math.pi / scene.motion.sway.omega
@@ -290,7 +333,9 @@ def reproduce(settings: Settings, out_dir, scheduler="local") -> dict:
                     _profile_metric(run["snaps"], scene.fluid.depth)))
     times["fig08"] = times["fig09"] = time.perf_counter() - t0
 
-    # Figs. 10-13: INSEAN, RAOs at x/L = 0.99 and 0.95, snapshots at 1.231 and 1.319
+
+def _rao_insean(settings, out, scheduler, want, metrics, times, files, bores):
+    """Figs. 10 and 11: INSEAN RAOs at x/L = 0.99 and 0.95 (one sweep)."""
     scene, modal, (sph, label, source) = _rao("insean", settings, out, scheduler, metrics, times)
     for fig, col, x in (("fig10", "eta_099_max", "0.99"), ("fig11", "eta_095_max", "0.95")):
         files[fig] = figures.rao(
@@ -300,8 +345,13 @@ def reproduce(settings: Settings, out_dir, scheduler="local") -> dict:
             _caption(scene, settings, f"modal points out of range left out "
                      f"({sum(1 - r['valid'] for r in modal)} of {len(modal)}); SPH: {source}"))
         times[fig] = times["rao insean"]
-    bores = {}
+
+
+def _snapshots_insean(settings, out, scheduler, want, metrics, times, files, bores):
+    """Figs. 12 and 13: INSEAN snapshots at omega/omega_r = 1.231 and 1.319, with the bore table."""
     for ratio, fig in ((1.231, "fig12"), (1.319, "fig13")):
+        if fig not in want:
+            continue
         files[fig], run, scene = _snapshot_case("insean", ratio, fig, settings, out, times,
                                                 periods=settings.insean_periods, probes=BORE_PROBES)
         flagged = sum(s["modal"] is None for s in run["snaps"])
@@ -312,12 +362,10 @@ def reproduce(settings: Settings, out_dir, scheduler="local") -> dict:
                         + (f" (stopped: {run['failure']})" if run["failure"] else "")))
         bores[ratio] = (run, bore_table(run["t"], run["sph_probes"], run["period"], scene.fluid.depth))
 
-    report = _report(settings, files, metrics, times) + _bore_report(settings, bores)
-    (out / "report.md").write_text(report)
-    (out / "report.json").write_text(json.dumps({"settings": asdict(settings), "metrics": metrics,
-                                                 "wall_s": times, "files": {k: str(v) for k, v in files.items()}},
-                                                indent=2, default=str))
-    return {"files": files, "metrics": metrics, "times": times}
+
+SECTIONS = ((_rao_lr, ("fig03", "fig06")), (_snapshots_lr1, ("fig04", "fig05")), (_beating_lr2, ("fig07",)),
+            (_general2d, ("fig08", "fig09")), (_rao_insean, ("fig10", "fig11")),
+            (_snapshots_insean, ("fig12", "fig13")))  # in the paper's order; each makes its figures in `want`
 
 
 def _snapshot_case(name, ratio, fig, settings, out, times, periods=None, probes=()):

@@ -73,3 +73,27 @@ def test_full_takes_a_committed_sph_sweep_and_names_it(tmp_path, monkeypatch):
     assert [(r["omega_ratio"], r["eta_100_max"]) for r in sph] == [(0.9, rows[0]["eta_100_max"])]
     assert label2 == label and source2 == source and ("lr1", "sph", "RAO data", source) in metrics
     assert len(modal) == 4 and not (tmp_path / "out" / "rao_lr1_sph").exists()
+
+
+def test_full_figures_10_and_11_come_from_the_committed_insean_sweep(tmp_path):
+    """`--figures 10,11` makes Figs. 10 and 11 alone: FULL reads the INSEAN SPH
+    RAO from the clone's committed folder (no SPH point is computed here), and
+    report.md names that folder; no other figure is made. The modal sweep is
+    shortened (it leaves its range at every INSEAN frequency)."""
+    from dataclasses import replace
+
+    from studies import reproduce as rp
+
+    settings = replace(rp.FULL, modes=8, modal_ratios={"insean": (1.0, 1.1, 0.1)}, modal_periods=10)
+    res = rp.reproduce(settings, tmp_path, "serial", rp.parse_figures("10,11"))
+    assert sorted(res["files"]) == ["fig10", "fig11"]
+    assert sorted(p.name.split("_")[0] for p in tmp_path.glob("fig*.png")) == ["fig10", "fig11"]
+    assert not (tmp_path / "rao_insean_sph").exists() and not (tmp_path / "rao_lr1_modal").exists()
+    data = [m for m in res["metrics"] if m[2] == "RAO data"]
+    assert len(data) == 1 and data[0][3].startswith(f"docs/data/{rp.COMMITTED['insean']}: h/dx = 6"), data
+    report = (tmp_path / "report.md").read_text()
+    assert data[0][3] in report and "INSEAN bores" not in report
+    # the modal system leaves its range at every INSEAN frequency: nothing to compare the SPH against
+    assert [m for m in res["metrics"] if m[1] == "modal" and "out of range" in m[2]] == \
+        [("insean", "modal", "points not steady / out of range", "4 / 4 of 4")]
+    assert not [m for m in res["metrics"] if m[1] == "sph vs modal"]

@@ -59,6 +59,9 @@ ROWS = [
     (["reproduce", "--scheduler", "x"],
      "--scheduler: = 'x' is out of range: allowed 'local', 'serial' or a Dask scheduler address such as "
      "tcp://host:8786"),
+    (["reproduce", "--figures", "3,14"], "--figures: 14 is out of range: allowed 3-13"),
+    (["reproduce", "--figures", "fig3"],
+     "--figures: = 'fig3' is not a list of figure numbers: allowed 3-13, comma-separated"),
     (["nosuchcommand"], None),
 ]
 
