@@ -250,26 +250,16 @@ def _caption(scene, settings, what, particles=None):
     return s
 
 
-def reproduce(settings: Settings, out_dir, scheduler="local", figures=FIGURES) -> dict:
-    """The figures numbered in `figures` (parse_figures), report.md and
-    report.json on what they computed."""
+def reproduce(settings: Settings, out_dir, scheduler="local", figures_wanted=FIGURES) -> dict:
+    """The figures numbered in figures_wanted (parse_figures), report.md and
+    report.json on what they computed. A pair of figures from one run (8-9,
+    10-11) is made together."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     metrics, times, files, bores = [], {}, {}, {}
-    want = {f"fig{n:02d}" for n in figures}
-    for section, figs in SECTIONS:
-        if want & set(figs):
-            section(settings, out, scheduler, want, metrics, times, files, bores)
-    report = _report(settings, files, metrics, times) + (_bore_report(settings, bores) if bores else "")
-    (out / "report.md").write_text(report)
-    (out / "report.json").write_text(json.dumps({"settings": asdict(settings), "metrics": metrics,
-                                                 "wall_s": times, "files": {k: str(v) for k, v in files.items()}},
-                                                indent=2, default=str))
-    return {"files": files, "metrics": metrics, "times": times}
+    want = {f"fig{n:02d}" for n in figures_wanted}
 
-
-def _rao_lr(settings, out, scheduler, want, metrics, times, files, bores):
-    """Figs. 3 and 6: RAO at x/L = 1, L&R configurations 1 and 2."""
+    # Figs. 3 and 6: RAO at x/L = 1, L&R configurations 1 and 2
     for name, fig in (("lr1", "fig03"), ("lr2", "fig06")):
         if fig not in want:
             continue
@@ -280,9 +270,7 @@ def _rao_lr(settings, out, scheduler, want, metrics, times, files, bores):
             _caption(scene, settings, f"modal <= {settings.modal_periods} periods a point; SPH: {source}"))
         times[fig] = times[f"rao {name}"]
 
-
-def _snapshots_lr1(settings, out, scheduler, want, metrics, times, files, bores):
-    """Figs. 4 and 5: lr1 snapshots at omega/omega_r = 1.02 and 1.08."""
+    # Figs. 4 and 5: lr1 snapshots at omega/omega_r = 1.02 and 1.08
     for ratio, fig in ((1.02, "fig04"), (1.08, "fig05")):
         if fig not in want:
             continue
@@ -290,65 +278,58 @@ def _snapshots_lr1(settings, out, scheduler, want, metrics, times, files, bores)
         metrics.append(("lr1", "sph vs modal", f"surface profile RMS difference / h, omega/omega_r = {ratio}",
                         _profile_metric(run["snaps"], scene.fluid.depth)))
 
+    # Fig. 7: subharmonic beating, lr2 at omega/omega_r = 0.99, x/L = 0.95
+    if "fig07" in want:
+        t0 = time.perf_counter()
+        scene = _scene("lr2", settings, ["motion.sway.omega_ratio=0.99"])
+        T = 2 * math.pi / scene.motion.sway.omega
+        long_modal = _modal_series(scene, settings.beating_periods[0] * T)
+        run = lockstep(scene, settings.beating_periods[1] * T)
+        files["fig07"] = figures.series(
+            out / "fig07_beating_lr2_0.99.png", "lr2, omega/omega_r = 0.99: eta at x/L = 0.95",
+            [("modal", *long_modal), (f"SPH h/dx = {settings.sph_resolution:g}", run["t"], run["sph"])],
+            scene.fluid.depth, _caption(scene, settings, f"modal {settings.beating_periods[0]} periods, SPH "
+                                        f"{settings.beating_periods[1]} periods", run["particles"]))
+        metrics.append(("lr2", "modal", "modulation period of the per-period maxima at x/L = 0.95 [forcing periods]",
+                        _modulation(long_modal, T, scene.motion.ramp_duration)))
+        times["fig07"] = time.perf_counter() - t0
 
-def _beating_lr2(settings, out, scheduler, want, metrics, times, files, bores):
-    """Fig. 7: subharmonic beating, lr2 at omega/omega_r = 0.99, x/L = 0.95."""
-    t0 = time.perf_counter()
-    scene = _scene("lr2", settings, ["motion.sway.omega_ratio=0.99"])
-    T = 2 * math.pi / scene.motion.sway.omega
-    long_modal = _modal_series(scene, settings.beating_periods[0] * T)
-    run = lockstep(scene, settings.beating_periods[1] * T)
-    files["fig07"] = figures.series(
-        out / "fig07_beating_lr2_0.99.png", "lr2, omega/omega_r = 0.99: eta at x/L = 0.95",
-        [("modal", *long_modal), (f"SPH h/dx = {settings.sph_resolution:g}", run["t"], run["sph"])],
-        scene.fluid.depth, _caption(scene, settings, f"modal {settings.beating_periods[0]} periods, SPH "
-                                    f"{settings.beating_periods[1]} periods", run["particles"]))
-    metrics.append(("lr2", "modal", "modulation period of the per-period maxima at x/L = 0.95 [forcing periods]",
-                    _modulation(long_modal, T, scene.motion.ramp_duration)))
-    times["fig07"] = time.perf_counter() - t0
+    # Figs. 8 and 9: general 2D motion
+    if want & {"fig08", "fig09"}:
+        t0 = time.perf_counter()
+        scene = _scene("general2d", settings)
+        T = 2 * math.pi / scene.motion.sway.omega
+        t_end = settings.general_t_end
+        snap = [t_end - T + i * T / 4 for i in range(4)]
+        run = lockstep(scene, t_end, snap)
+        files["fig08"] = figures.series(
+            out / "fig08_general2d_095.png", "general 2D motion: eta at x/L = 0.95",
+            [("modal", run["t"], run["modal"]), (f"SPH h/dx = {settings.sph_resolution:g}", run["t"], run["sph"])],
+            scene.fluid.depth, _caption(scene, settings, f"{t_end:g} s", run["particles"]))
+        files["fig09"] = figures.snapshots(
+            out / "fig09_snapshots_general2d.png", "general 2D motion: SPH particles, modal h + eta",
+            [(s["t"], s["x"], s["y"], s["grid"], s["modal"], s["p"]) for s in run["snaps"]], scene.tank.length,
+            scene.fluid.depth, _caption(scene, settings, f"last period of {t_end:g} s", run["particles"]),
+            density=scene.fluid.density)
+        half = run["t"] >= 0.5 * t_end
+        diff = run["sph"][half] - run["modal"][half]
+        metrics.append(("general2d", "sph vs modal", "RMS difference / RMS of modal at x/L = 0.95, second half",
+                        f"{np.sqrt(np.nanmean(diff ** 2)) / np.sqrt(np.nanmean(run['modal'][half] ** 2)):.3f}"))
+        metrics.append(("general2d", "sph vs modal", "surface profile RMS difference / h, last period",
+                        _profile_metric(run["snaps"], scene.fluid.depth)))
+        times["fig08"] = times["fig09"] = time.perf_counter() - t0
 
-
-def _general2d(settings, out, scheduler, want, metrics, times, files, bores):
-    """Figs. 8 and 9: general 2D motion (both figures come from one run)."""
-    t0 = time.perf_counter()
-    scene = _scene("general2d", settings)
-    T = 2 * math.pi / scene.motion.sway.omega
-    t_end = settings.general_t_end
-    snap = [t_end - T + i * T / 4 for i in range(4)]
-    run = lockstep(scene, t_end, snap)
-    files["fig08"] = figures.series(
-        out / "fig08_general2d_095.png", "general 2D motion: eta at x/L = 0.95",
-        [("modal", run["t"], run["modal"]), (f"SPH h/dx = {settings.sph_resolution:g}", run["t"], run["sph"])],
-        scene.fluid.depth, _caption(scene, settings, f"{t_end:g} s", run["particles"]))
-    files["fig09"] = figures.snapshots(
-        out / "fig09_snapshots_general2d.png", "general 2D motion: SPH particles, modal h + eta",
-        [(s["t"], s["x"], s["y"], s["grid"], s["modal"], s["p"]) for s in run["snaps"]], scene.tank.length,
-        scene.fluid.depth, _caption(scene, settings, f"last period of {t_end:g} s", run["particles"]),
-        density=scene.fluid.density)
-    half = run["t"] >= 0.5 * t_end
-    diff = run["sph"][half] - run["modal"][half]
-    metrics.append(("general2d", "sph vs modal", "RMS difference / RMS of modal at x/L = 0.95, second half",
-                    f"{np.sqrt(np.nanmean(diff ** 2)) / np.sqrt(np.nanmean(run['modal'][half] ** 2)):.3f}"))
-    metrics.append(("general2d", "sph vs modal", "surface profile RMS difference / h, last period",
-                    _profile_metric(run["snaps"], scene.fluid.depth)))
-    times["fig08"] = times["fig09"] = time.perf_counter() - t0
-
-
-def _rao_insean(settings, out, scheduler, want, metrics, times, files, bores):
-    """Figs. 10 and 11: INSEAN RAOs at x/L = 0.99 and 0.95 (one sweep)."""
-    scene, modal, (sph, label, source) = _rao("insean", settings, out, scheduler, metrics, times)
-    for fig, col, x in (("fig10", "eta_099_max", "0.99"), ("fig11", "eta_095_max", "0.95")):
-        files[fig] = figures.rao(
-            out / f"{fig}_rao_insean_{x}.png", f"INSEAN: response amplitude operator at x/L = {x}",
-            [("modal", [r for r in modal if r["valid"]]), (label, sph)],
-            col, scene.fluid.depth,
-            _caption(scene, settings, f"modal points out of range left out "
-                     f"({sum(1 - r['valid'] for r in modal)} of {len(modal)}); SPH: {source}"))
-        times[fig] = times["rao insean"]
-
-
-def _snapshots_insean(settings, out, scheduler, want, metrics, times, files, bores):
-    """Figs. 12 and 13: INSEAN snapshots at omega/omega_r = 1.231 and 1.319, with the bore table."""
+    # Figs. 10-13: INSEAN, RAOs at x/L = 0.99 and 0.95, snapshots at 1.231 and 1.319
+    if want & {"fig10", "fig11"}:
+        scene, modal, (sph, label, source) = _rao("insean", settings, out, scheduler, metrics, times)
+        for fig, col, x in (("fig10", "eta_099_max", "0.99"), ("fig11", "eta_095_max", "0.95")):
+            files[fig] = figures.rao(
+                out / f"{fig}_rao_insean_{x}.png", f"INSEAN: response amplitude operator at x/L = {x}",
+                [("modal", [r for r in modal if r["valid"]]), (label, sph)],
+                col, scene.fluid.depth,
+                _caption(scene, settings, f"modal points out of range left out "
+                         f"({sum(1 - r['valid'] for r in modal)} of {len(modal)}); SPH: {source}"))
+            times[fig] = times["rao insean"]
     for ratio, fig in ((1.231, "fig12"), (1.319, "fig13")):
         if fig not in want:
             continue
@@ -362,10 +343,12 @@ def _snapshots_insean(settings, out, scheduler, want, metrics, times, files, bor
                         + (f" (stopped: {run['failure']})" if run["failure"] else "")))
         bores[ratio] = (run, bore_table(run["t"], run["sph_probes"], run["period"], scene.fluid.depth))
 
-
-SECTIONS = ((_rao_lr, ("fig03", "fig06")), (_snapshots_lr1, ("fig04", "fig05")), (_beating_lr2, ("fig07",)),
-            (_general2d, ("fig08", "fig09")), (_rao_insean, ("fig10", "fig11")),
-            (_snapshots_insean, ("fig12", "fig13")))  # in the paper's order; each makes its figures in `want`
+    report = _report(settings, files, metrics, times) + (_bore_report(settings, bores) if bores else "")
+    (out / "report.md").write_text(report)
+    (out / "report.json").write_text(json.dumps({"settings": asdict(settings), "metrics": metrics,
+                                                 "wall_s": times, "files": {k: str(v) for k, v in files.items()}},
+                                                indent=2, default=str))
+    return {"files": files, "metrics": metrics, "times": times}
 
 
 def _snapshot_case(name, ratio, fig, settings, out, times, periods=None, probes=()):
