@@ -30,7 +30,7 @@ def rao(path, title, curves, column, depth, caption) -> Path:
     for (label, rows), (marker, ls) in zip(curves, [("o", "-"), ("s", "--"), ("^", ":")] * 4):
         kinds |= draw_rao(ax, rows, column, depth, label, marker, ls)
     ax.set_xlabel("omega/omega_r [-]")
-    ax.set_ylabel(f"max eta/h [-] ({column}, last window)")
+    ax.set_ylabel(f"steady crest eta/h [-] ({column}), from the mean level")
     ax.set_title(title)
     ax.grid(alpha=0.3)
     legend_rao(ax, kinds)
