@@ -274,7 +274,6 @@ def cmd_host_env(args):
 def cmd_reproduce(args):
     """The paper's figures 3-13 and report.md (QUICK by default, FULL with --full)."""
     from slosh.api import reproduce
-
     from studies.reproduce import parse_figures
 
     _check_scheduler(args.scheduler)
