@@ -31,7 +31,7 @@ def modal_start(scene, ratio, cfg):
     """The modal state a sweep's up chain from 0.8 hands to the point at ratio."""
     ratios = np.round(np.arange(0.8, ratio + 1e-9, STEP), 6)
     plan = chains(scene, ratios, "up", "sph", 2, 1, 5e-3, 0, "modal")
-    todo = modal_start_points(plan, {})
+    todo, _ = modal_start_points(plan, {})
     spec, previous = todo[-1][0][0], todo[-1][1]
     assert abs(spec.ratio - ratio) < 1e-9
     return None if previous is None else previous[1]["y"]

@@ -159,3 +159,17 @@ def _alone(scene, result, solver, probes, omega) -> dict:
         ts = result.time[sel]
         out["probes"] = {p: signal_stats(ts, result.signal(f"{solver}.{p}")[sel], omega) for p in probes}
     return out
+
+
+def largest_difference(a, b) -> dict:
+    """Column -> max |a - b| / max |a| of two RunResults of the same scene
+    (the same columns), 0 where both are identically zero and inf where only
+    a is: how far a second chain (native FMUs, another host) is from the first."""
+    A, B = a.array(), b.array()
+    if A.shape != B.shape or list(a.columns) != list(b.columns):
+        raise ValueError(f"the runs differ in shape: {A.shape} {B.shape}")
+    out = {}
+    for j, name in enumerate(a.columns):
+        scale, d = np.max(np.abs(A[:, j])), np.max(np.abs(A[:, j] - B[:, j]))
+        out[name] = float(d / scale) if scale > 0 else (0.0 if d == 0 else float("inf"))
+    return out

@@ -36,13 +36,21 @@ def libpython() -> Path:
     raise HostEnvError(f"no {names[0]} found in {sysconfig.get_config_var('LIBDIR')}")
 
 
+def ecos_library_path() -> str:
+    """LD_LIBRARY_PATH for the ecos command line itself (its libtbb.so.12 from
+    the tbb wheel in this environment's lib), which native FMUs need no more
+    than: "" where Debian's libtbb12 serves."""
+    lib = Path(sys.prefix) / "lib"
+    parts = [str(lib)] if (lib / "libtbb.so.12").is_file() else []
+    return os.pathsep.join(filter(None, parts + [os.environ.get("LD_LIBRARY_PATH")]))
+
+
 def host_environment() -> dict:
     """Environment variables (name -> value) under which a C host loads the FMUs."""
     paths = dict.fromkeys(sysconfig.get_paths()[k] for k in ("purelib", "platlib"))
     env = {"LD_PRELOAD": str(libpython()), "PYTHONHOME": sys.base_prefix, "PYTHONPATH": os.pathsep.join(paths)}
-    lib = Path(sys.prefix) / "lib"
-    if (lib / "libtbb.so.12").is_file():
-        env["LD_LIBRARY_PATH"] = os.pathsep.join(filter(None, [str(lib), os.environ.get("LD_LIBRARY_PATH")]))
+    if ecos_library_path():
+        env["LD_LIBRARY_PATH"] = ecos_library_path()
     return env
 
 

@@ -8,7 +8,7 @@ from contextlib import nullcontext
 from dataclasses import replace
 from pathlib import Path
 
-from fmus.build import build_fmus
+from fmus.build import build_fmus, fmu_kind
 from cosim.compare import compare_run
 from cosim.master import check_solvers_available, cosimulate, instances
 
@@ -25,7 +25,8 @@ def run_scene(scene, out_dir=None, t_end=None, resume=False, should_stop=None) -
         out = Path(out_dir) if out_dir is not None else None
         if out is not None:
             out.mkdir(parents=True, exist_ok=True)
-        fmus = build_fmus(out / "fmus" if out else Path(tmp), names, fmi=scene.run.fmi)
+        fmus = build_fmus(out / "fmus" if out else Path(tmp), names, fmi=scene.run.fmi,
+                          kind=fmu_kind(scene.run.fmu_kind, "fmpy"))
         snapshots = out / "snapshots" if out and scene.sph.snapshot_interval > 0 else ""
         if snapshots and not resume:
             for old in Path(snapshots).glob("sph_*.vtk"):  # a fresh run does not mix with a previous one's

@@ -81,11 +81,32 @@ def _rewrite_description(fmu: Path) -> None:
     tmp.replace(fmu)
 
 
-def build_fmus(out_dir, names=tuple(MODELS), fmi: int = 2) -> dict:
+def fmu_kind(scene_kind: str, host: str) -> str:
+    """The FMU kind a run builds: the scene's run.fmu_kind, or for "auto" the
+    host's own: "python" for fmpy (slosh run, the API), "native" for the C++
+    hosts (libcosim: slosh osp; ecos: slosh ssp)."""
+    if scene_kind != "auto":
+        return scene_kind
+    return "python" if host == "fmpy" else "native"
+
+
+def build_fmus(out_dir, names=tuple(MODELS), fmi: int = 2, kind: str = "python") -> dict:
     """Build the named FMUs into out_dir for FMI 2.0 (pythonfmu) or 3.0
-    (pythonfmu3), each carrying its own code (fmus.bundle); return {name: path}."""
+    (pythonfmu3), each carrying its own code (fmus.bundle); return {name: path}.
+    kind "native": TankMotion, ModalSloshing and ShipRoll in C (fmus.native,
+    x86_64-linux only here: `slosh build-fmus --kind native` adds the other
+    platforms), SPHSloshing still pythonfmu."""
     if fmi not in FMI_VERSIONS:
         raise ValueError(f"fmi: = {fmi!r} is not one of {list(FMI_VERSIONS)}")
+    if kind not in ("python", "native"):
+        raise ValueError(f"kind: = {kind!r} is not one of ['python', 'native']")
+    if kind == "native":
+        from fmus.native import MODELS as NATIVE, build_native
+
+        native = [n for n in names if n in NATIVE]
+        built = build_native(out_dir, native, fmi, targets=["x86_64-linux"]) if native else {}
+        rest = [n for n in names if n not in NATIVE]
+        return {**built, **(build_fmus(out_dir, rest, fmi) if rest else {})}
     if fmi == 2:
         from pythonfmu.builder import FmuBuilder
     else:

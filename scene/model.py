@@ -16,6 +16,7 @@ WALLS = ("ghosts", "mirror")  # SPH wall treatments (sph_core.boundary, sph_core
 COUPLINGS = ("gauss-seidel", "jacobi")
 INPUTS = ("hold", "linear")  # inputs over a communication step: held (1st order) or linear in time (2nd)
 FMI_VERSIONS = (2, 3)  # FMI 2.0 (pythonfmu) or 3.0 (pythonfmu3) FMUs
+FMU_KINDS = ("auto", "python", "native")  # run.fmu_kind: auto is python under fmpy (slosh run), native for C++ hosts
 ON_INVALID = ("stop", "mask", "continue")  # what the master does when a solver's `valid` goes false
 SUMS = ("auto", "direct", "fft")  # quadratic sums of the modal system (modal_core.rhs.sums_work)
 BUILTIN = ("lr1", "lr2", "general2d", "insean", "still", "antiroll", "antiroll_sea")
@@ -101,6 +102,7 @@ class RunSpec:
     on_invalid: str = "stop"          # or "mask", "continue" (cosim/master.py)
     fmi: int = 2                      # FMI version of the FMUs a run builds: 2 or 3 (fmus/build.py)
     inputs: str = "linear"            # "linear" (second order) or "hold" (fmus.adapter.input_values)
+    fmu_kind: str = "auto"            # FMU_KINDS: pythonfmu FMUs, or native C ones (fmus/native; SPH stays Python)
 
 
 @dataclass(frozen=True)

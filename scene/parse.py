@@ -10,7 +10,7 @@ from importlib import resources
 from pathlib import Path
 
 from scene.fields import Section, SceneError
-from scene.model import (BUILTIN, COUPLINGS, G, INPUTS, LARGEST_OF_1000, ON_INVALID, SEAS, SENSOR_SLOTS,
+from scene.model import (BUILTIN, COUPLINGS, FMU_KINDS, G, INPUTS, LARGEST_OF_1000, ON_INVALID, SEAS, SENSOR_SLOTS,
                          SHIP_COUPLINGS, SOLVERS, SUMS, WALLS, Dof, Fluid, ModalSpec, MotionSpec, PressureSensor,
                          RunSpec, Scene, SeaSpec, ShipSpec, SphSpec, Tank, first_natural_frequency)
 
@@ -253,6 +253,9 @@ def scene_from_dict(raw: dict, base_dir=".") -> Scene:
     inputs = rs.text("inputs", "linear")
     if inputs not in INPUTS:
         raise SceneError("run.inputs", f"must be one of {list(INPUTS)}, got {inputs!r}")
+    fmu_kind = rs.text("fmu_kind", "auto")
+    if fmu_kind not in FMU_KINDS:
+        raise SceneError("run.fmu_kind", f"must be one of {list(FMU_KINDS)}, got {fmu_kind!r}")
     rs.finish()
     if ship is not None:
         check_ship(ship, motion, solvers, tank, fluid, inputs, comm)
@@ -272,7 +275,7 @@ def scene_from_dict(raw: dict, base_dir=".") -> Scene:
     out.finish()
     top.finish()
 
-    run = RunSpec(t_end, comm, tuple(solvers), coupling, checkpoint_interval, on_invalid, fmi, inputs)
+    run = RunSpec(t_end, comm, tuple(solvers), coupling, checkpoint_interval, on_invalid, fmi, inputs, fmu_kind)
     scene = Scene(name, tank, fluid, motion, run, modal, sph, tuple(float(p) for p in probes), plots, str(base_dir),
                   ship, sensors, impact_threshold, impact_separation)
     scene = check_table_end(scene)

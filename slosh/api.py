@@ -213,11 +213,13 @@ def osp(scene, out, run=False) -> dict:
     from cosim.master import instances
     from cosim.osp import system_structure
     from fmus.build import build_fmus as build
+    from fmus.build import fmu_kind
     from fmus.parameters import PROBE_OUTPUTS
 
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    fmus = build(out / "fmus", sorted({fmu for _, fmu, _ in instances(scene)}))
+    fmus = build(out / "fmus", sorted({fmu for _, fmu, _ in instances(scene)}),
+                 kind=fmu_kind(scene.run.fmu_kind, "libcosim"))
     xml = out / "OspSystemStructure.xml"
     xml.write_text(system_structure(scene))
     res = {"structure": xml, "fmus": fmus}
@@ -236,9 +238,11 @@ def ssp(scene, path) -> Path:
     from cosim.master import instances
     from cosim.ssp import write_ssp
     from fmus.build import build_fmus as build
+    from fmus.build import fmu_kind
 
     with tempfile.TemporaryDirectory(prefix="slosh_ssp_") as tmp:
-        return write_ssp(scene, Path(path), build(tmp, [fmu for _, fmu, _ in instances(scene)]))
+        return write_ssp(scene, Path(path), build(tmp, [fmu for _, fmu, _ in instances(scene)],
+                                                  kind=fmu_kind(scene.run.fmu_kind, "ecos")))
 
 
 def reproduce(full=False, out="out/reproduce", scheduler="local", figures=None) -> dict:
@@ -254,13 +258,22 @@ def reproduce(full=False, out="out/reproduce", scheduler="local", figures=None) 
     return make(FULL if full else QUICK, out, scheduler, wanted)
 
 
-def build_fmus(out, names=None, fmi=2) -> dict:
+def build_fmus(out, names=None, fmi=2, kind="python") -> dict:
     """Build the FMUs into `out` (what ``slosh build-fmus`` does); {name: path}.
-    names: some of TankMotion, ModalSloshing, SPHSloshing, ShipRoll (default all); fmi: 2 or 3."""
+    names: some of TankMotion, ModalSloshing, SPHSloshing, ShipRoll (default all); fmi: 2 or 3;
+    kind: "python" (pythonfmu), or "native" (TankMotion, ModalSloshing, ShipRoll in C with their sources and
+    the binaries of every platform zig cc builds here, fmus.native; SPHSloshing stays pythonfmu)."""
     from fmus.build import MODELS
     from fmus.build import build_fmus as build
 
-    return build(out, tuple(MODELS) if names is None else tuple(names), fmi=fmi)
+    names = tuple(MODELS) if names is None else tuple(names)
+    if kind != "native":
+        return build(out, names, fmi=fmi, kind=kind)
+    from fmus.native import MODELS as NATIVE, build_native
+
+    native = [n for n in names if n in NATIVE]
+    rest = [n for n in names if n not in NATIVE]
+    return {**(build_native(out, native, fmi) if native else {}), **(build(out, rest, fmi=fmi) if rest else {})}
 
 
 def stability(cases="quick", on_outcome=None) -> list:

@@ -52,6 +52,8 @@ def _scene(args):
         overrides.append("run.coupling=" + json.dumps(args.coupling))
     if getattr(args, "fmi", None):
         overrides.append(f"run.fmi={args.fmi}")
+    if getattr(args, "kind", None):
+        overrides.append("run.fmu_kind=" + json.dumps(args.kind))
     t_end = getattr(args, "t_end", None)
     if t_end is not None:
         comm = load_scene(args.scene, overrides).run.comm_step
@@ -100,9 +102,14 @@ def cmd_build(args):
     from fmus.build import MODELS
     from slosh.api import build_fmus
 
+    from fmus.native import MODELS as NATIVE
+
     out = _out(args, [f"{n}.fmu" for n in MODELS], Path("fmus_out"))
-    for name, path in build_fmus(out, fmi=args.fmi or 2).items():
-        print(f"{name}: {path}")
+    kinds = ("python", "native") if args.kind == "both" else (args.kind,)
+    for kind in kinds:
+        folder = out / kind if len(kinds) > 1 else out
+        for name, path in build_fmus(folder, fmi=args.fmi or 2, kind=kind).items():
+            print(f"{name}: {path} ({'native C' if kind == 'native' and name in NATIVE else 'pythonfmu'})")
 
 
 class StopRequest:
@@ -243,10 +250,21 @@ def cmd_ssp(args):
     scene = _scene(args)
     name = f"{scene.name}.ssp"
     out = _out(args, (name,), outdir.default(scene.name, "-ssp"))
+    from cosim.host_env import HostEnvError, ecos_binary, ecos_library_path
+    from fmus.build import fmu_kind
+
     path = ssp(scene, out / name)
+    args = (f"simulate --path {shlex.quote(str(path))} --parameterSet {shlex.quote(scene.name)} "
+            f"--stopTime {scene.run.t_end:g} --stepSize {scene.run.comm_step:g}")
     print(f"wrote {path}; run it in ecos with:")
-    print(f"  slosh host-env ecos simulate --path {shlex.quote(str(path))} --parameterSet {shlex.quote(scene.name)} "
-          f"--stopTime {scene.run.t_end:g} --stepSize {scene.run.comm_step:g}")
+    if fmu_kind(scene.run.fmu_kind, "ecos") == "native" and "sph" not in scene.run.solvers:
+        try:  # native FMUs only: no Python in the host, only ecos's own libtbb
+            ecos, lib = shlex.quote(str(ecos_binary())), ecos_library_path()
+        except HostEnvError:
+            ecos, lib = "ecos", ""
+        print(f"  {'LD_LIBRARY_PATH=' + shlex.quote(lib) + ' ' if lib else ''}{ecos} {args}")
+    else:  # pythonfmu FMUs (SPHSloshing is one): the host loads Python
+        print(f"  slosh host-env ecos {args}")
 
 
 def cmd_host_env(args):
@@ -319,6 +337,8 @@ def cmd_demo(args):
 
 
 def build_parser():
+    from scene.model import FMU_KINDS
+
     p = _Parser(prog="slosh", description="Sloshing in ship tanks: scenes, FMUs, co-simulation")
     sub = p.add_subparsers(dest="command", required=True)
     sub.add_parser("scenes", help="list the built-in scenes").set_defaults(fn=cmd_scenes)
@@ -332,6 +352,9 @@ def build_parser():
         q.add_argument("--solvers", help="comma-separated, e.g. modal,sph; none: the ship alone (a scene with [ship])")
         q.add_argument("--t-end", type=float)
         q.add_argument("--out", help=f"folder (default: {out})")
+        q.add_argument("--kind", choices=FMU_KINDS,
+                       help="the FMUs: python (pythonfmu) or native (C; SPHSloshing stays Python); default: the "
+                            "scene's run.fmu_kind, auto: python for run, native for osp and ssp")
 
     q = sub.add_parser("show", help="print the resolved scene")
     scene_args(q)
@@ -339,6 +362,10 @@ def build_parser():
     q = sub.add_parser("build-fmus", help="write the FMUs")
     q.add_argument("--out", help="folder (default: fmus_out)")
     q.add_argument("--fmi", type=int, choices=(2, 3), help="FMI version: 2 (default, pythonfmu) or 3 (pythonfmu3)")
+    q.add_argument("--kind", choices=("python", "native", "both"), default="python",
+                   help="python (pythonfmu, the default), native (TankMotion, ModalSloshing, ShipRoll in C with their "
+                        "sources, binaries for every platform zig cc builds; SPHSloshing stays Python), or both "
+                        "(into DIR/python and DIR/native)")
     q.set_defaults(fn=cmd_build)
     q = sub.add_parser("run", help="co-simulate a scene through the FMUs")
     cosim_args(q, "out/<scene name>")

@@ -26,6 +26,18 @@ def fmus3(tmp_path_factory):
     return build_fmus(tmp_path_factory.mktemp("fmus3"), fmi=3)
 
 
+@pytest.fixture(scope="session")
+def native(tmp_path_factory):
+    """The native FMUs (fmus.native) of FMI 2.0 and 3.0, {2: {name: path}, 3: ...},
+    with this machine's binaries, built once per test session."""
+    from fmus.native import build_native, compiler
+
+    if compiler() is None:
+        pytest.skip("no C compiler for the native FMUs")
+    return {fmi: build_native(tmp_path_factory.mktemp(f"native{fmi}"), fmi=fmi, targets=["x86_64-linux"])
+            for fmi in (2, 3)}
+
+
 @pytest.fixture(autouse=True)
 def _numba_threads_restored():
     """Benchmark pieces set numba's thread count (1 or 2) for their timings;

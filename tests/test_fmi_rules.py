@@ -115,9 +115,14 @@ MISUSE = [
 ]
 
 
-@pytest.fixture(scope="module", params=[2, 3], ids=["fmi2", "fmi3"])
-def modal(request, fmus, fmus3):
-    return (fmus if request.param == 2 else fmus3)["ModalSloshing"], request.param
+@pytest.fixture(scope="module", params=[("python", 2), ("python", 3), ("native", 2), ("native", 3)],
+                ids=["fmi2", "fmi3", "native-fmi2", "native-fmi3"])
+def modal(request):
+    """ModalSloshing of both kinds (pythonfmu behind fmus/strict, and native C over fmi_rules.h) and versions."""
+    kind, fmi = request.param
+    if kind == "native":
+        return request.getfixturevalue("native")[fmi]["ModalSloshing"], fmi
+    return request.getfixturevalue("fmus" if fmi == 2 else "fmus3")["ModalSloshing"], fmi
 
 
 @pytest.mark.parametrize("case, before, misuse, line, after", MISUSE, ids=[m[0] for m in MISUSE])
@@ -166,9 +171,11 @@ def test_a_restored_state_sets_the_time_the_host_may_step_from(modal):
 
 
 @pytest.mark.parametrize("fmi", [2, 3])
-@pytest.mark.parametrize("name", ["TankMotion", "SPHSloshing", "ShipRoll"])
-def test_every_fmu_has_the_rules(fmus, fmus3, name, fmi):
-    host = Host((fmus if fmi == 2 else fmus3)[name], fmi)
+@pytest.mark.parametrize("name", ["TankMotion", "SPHSloshing", "ShipRoll", "native TankMotion", "native ShipRoll"])
+def test_every_fmu_has_the_rules(request, name, fmi):
+    kind, _, model = name.rpartition(" ")
+    fmus = request.getfixturevalue("native")[fmi] if kind else request.getfixturevalue("fmus" if fmi == 2 else "fmus3")
+    host = Host(fmus[model], fmi)
     if fmi == 2:
         host.s.setupExperiment(startTime=0.0)
     assert host.call("enter") == (0, []) and host.call("exit") == (0, [])
@@ -195,10 +202,12 @@ print(ex.step(1), get_last_error_message())
 
 
 @pytest.mark.integration
-def test_libcosim_is_refused_a_fixed_parameter_mid_run(fmus):
+@pytest.mark.parametrize("kind", ["python", "native"])
+def test_libcosim_is_refused_a_fixed_parameter_mid_run(request, kind):
     """A C++ host (libcosim) that overrides a fixed parameter in step mode gets
     fmi2Error with the rule's line, and stops the run (its policy on an error)."""
     pytest.importorskip("libcosimpy")
+    fmus = request.getfixturevalue("fmus") if kind == "python" else request.getfixturevalue("native")[2]
     r = subprocess.run([sys.executable, "-c", COSIM, str(fmus["ModalSloshing"])], capture_output=True, text=True,
                        timeout=300, env={**os.environ, "SLOSH_FMU_ECHO": "0"})
     lines = r.stdout.splitlines()  # libcosim writes its own log lines there too

@@ -203,10 +203,10 @@ def test_a_modal_only_run_never_imports_sph_core(fmus):
 
 def test_the_variable_table_in_the_docs_is_the_fmus(fmus):
     """docs/fmu-variables.md is what the FMUs declare (regenerate it with
-    `python -m fmus.variables > docs/fmu-variables.md` after a change)."""
+    `python -m cosim.variables > docs/fmu-variables.md` after a change)."""
     from pathlib import Path
 
-    from fmus.variables import table
+    from cosim.variables import table
 
     doc = Path(__file__).parent.parent / "docs" / "fmu-variables.md"
     assert table(fmus) == doc.read_text()

@@ -61,6 +61,7 @@ BAD = [
     (["run.t_end=0"], "run.t_end", "(0, inf)"),
     (["run.comm_step=0"], "run.comm_step", "(0, run.t_end"),
     (["run.coupling='parallel'"], "run.coupling", "gauss-seidel"),
+    (["run.fmu_kind='fortran'"], "run.fmu_kind", "native"),
     (["run.checkpoint_interval=-1"], "run.checkpoint_interval", "[0, inf)"),
     (["sph.resolution=500"], "sph.resolution", "[2, 400]"),
     (["sph.cfl=0"], "sph.cfl", "(0, 2]"),

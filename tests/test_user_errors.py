@@ -24,6 +24,8 @@ ROWS = [
     (["run", "lr1", "--coupling", "serial"],
      "slosh run: argument --coupling: invalid choice: 'serial' (choose from 'gauss-seidel', 'jacobi') "
      "(see slosh run --help)"),
+    (["run", "lr1", "--kind", "c"],
+     "slosh run: argument --kind: invalid choice: 'c' (choose from 'auto', 'python', 'native') (see slosh run --help)"),
     (["run", "lr1", "--resume"], "--resume: no checkpoint.npz in {out} to resume from (a completed run removes it)"),
     (["run", "nosuchscene"], None),  # the scene loader's own line (test_scene.py), checked for shape only
     (["run"], "slosh run: the following arguments are required: scene (see slosh run --help)"),

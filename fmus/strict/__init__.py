@@ -94,7 +94,8 @@ def strict_library(fmi: int, out_dir):
         return None
     src = SOURCES[fmi]
     include = Path(fmpy.__file__).parent / "c-code"
-    digest = hashlib.sha256(src.read_bytes() + (HERE / "strict_common.h").read_bytes()).hexdigest()[:12]
+    digest = hashlib.sha256(src.read_bytes() + (HERE / "strict_common.h").read_bytes()
+                            + (HERE / "fmi_rules.h").read_bytes()).hexdigest()[:12]
     lib = Path(out_dir) / f"slosh_fmi{fmi}_strict_{digest}.so"
     if not lib.exists():
         with tempfile.TemporaryDirectory(dir=out_dir) as tmp:

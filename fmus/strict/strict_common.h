@@ -12,15 +12,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define TIME_RTOL 1e-9 /* currentCommunicationPoint must be the FMU's time within 1e-9 max(|t|, 1 s) */
+#include "fmi_rules.h"
 
-enum Phase { INSTANTIATED, INITIALIZATION, STEPPING, TERMINATED };
-static const char *PHASE_NAME[] = {"instantiated", "initialization mode", "step mode", "terminated"};
-
-/* causality: p(arameter), c(alculatedParameter), i(nput), o(utput), l(ocal), x (independent);
- * variability: f(ixed), t(unable), c(onstant), d(iscrete), c(ontinuous) */
-typedef struct { unsigned vr; char type[16]; char causality, variability; char name[96]; } Variable;
-typedef struct { Variable *v; size_t n; } Variables;
 
 static char load_error[4608];
 static void *pythonfmu_library;
@@ -96,21 +89,7 @@ static void *load_pythonfmu(void *anchor) {
  * resources: a path or a file: URI (percent-encoded). 0 if the file cannot be read. */
 static int read_variables(Variables *out, const char *resources) {
     char path[4096];
-    const char *p = resources;
-    if (strncmp(p, "file://", 7) == 0) p += 7;
-    if (strncmp(p, "localhost/", 10) == 0) p += 9;
-    size_t k = 0;
-    for (; *p && k + 1 < sizeof path; p++) {
-        if (*p == '%' && p[1] && p[2]) {
-            char hex[3] = {p[1], p[2], 0};
-            path[k++] = (char)strtol(hex, NULL, 16);
-            p += 2;
-        } else {
-            path[k++] = *p;
-        }
-    }
-    path[k] = 0;
-    if (k && path[k - 1] != '/') strncat(path, "/", sizeof path - strlen(path) - 1);
+    folder_path(resources, path, sizeof path - 32);
     strncat(path, "slosh_variables.txt", sizeof path - strlen(path) - 1);
     FILE *f = fopen(path, "r");
     if (!f) return 0;
@@ -129,79 +108,9 @@ static int read_variables(Variables *out, const char *resources) {
     return out->n > 0;
 }
 
-static const Variable *find_variable(const Variables *vars, const char *type, unsigned vr) {
-    for (size_t i = 0; i < vars->n; i++)
-        if (vars->v[i].vr == vr && strcmp(vars->v[i].type, type) == 0) return &vars->v[i];
-    return NULL;
-}
 
-typedef struct { const char *enter, *exit, *terminate; } Names; /* the standard's function names */
 
-/* The rules of a get or set of one variable in a phase (FMI 2.0.4 4.2.4, FMI 3.0 5.2.2); NULL if allowed,
- * else the reason, written into why. */
-static const char *variable_rule(const Variables *vars, const char *type, unsigned vr, int set, enum Phase phase,
-                                 const Names *names, char *why, size_t size) {
-    if (!set && phase == INSTANTIATED) {
-        snprintf(why, size, "not allowed before %s", names->enter);
-        return why;
-    }
-    if (set && phase == TERMINATED) {
-        snprintf(why, size, "not allowed after %s", names->terminate);
-        return why;
-    }
-    const Variable *v = find_variable(vars, type, vr);
-    if (!v) {
-        snprintf(why, size, "unknown value reference %u (no %s variable has it)", vr, type);
-        return why;
-    }
-    if (!set) return NULL;
-    if (v->causality != 'p' && v->causality != 'i') {
-        snprintf(why, size, "variable %s (value reference %u) is not an input or a parameter and cannot be set",
-                 v->name, vr);
-        return why;
-    }
-    if (v->causality == 'p' && v->variability == 'f' && phase == STEPPING) {
-        snprintf(why, size, "variable %s (value reference %u) is a fixed parameter; it can be set only before "
-                 "%s, not in step mode", v->name, vr, names->exit);
-        return why;
-    }
-    return NULL;
-}
 
-/* Serialized FMU states: MAGIC, the time (double), the phase (int), then the model's bytes (fmus.strict.model_state). */
-static const char MAGIC[8] = {'s', 'l', 'o', 's', 'h', 's', 't', '1'};
-#define HEADER (sizeof MAGIC + sizeof(double) + sizeof(int))
-
-static void write_header(unsigned char *bytes, double time, enum Phase phase) {
-    int p = phase;
-    memcpy(bytes, MAGIC, sizeof MAGIC);
-    memcpy(bytes + sizeof MAGIC, &time, sizeof time);
-    memcpy(bytes + sizeof MAGIC + sizeof time, &p, sizeof p);
-}
-
-static int read_header(const unsigned char *bytes, size_t size, double *time, enum Phase *phase) {
-    int p;
-    if (size < HEADER || memcmp(bytes, MAGIC, sizeof MAGIC) != 0) return 0;
-    memcpy(time, bytes + sizeof MAGIC, sizeof *time);
-    memcpy(&p, bytes + sizeof MAGIC + sizeof *time, sizeof p);
-    *phase = (enum Phase)p;
-    return 1;
-}
-
-/* The message as its own format ('%' doubled), for loggers that take a format (FMI 2.0). */
-static void as_format(char *out, size_t size, const char *msg) {
-    size_t k = 0;
-    for (const char *p = msg; *p && k + 2 < size; p++) {
-        if (*p == '%') out[k++] = '%';
-        out[k++] = *p;
-    }
-    out[k] = 0;
-}
-
-static void echo(const char *instance, const char *msg) {
-    const char *e = getenv("SLOSH_FMU_ECHO");
-    if (!e || strcmp(e, "0") != 0) fprintf(stderr, "'%s': error: %s\n", instance, msg);
-}
 
 /* The FMU-state functions of both versions (fmi2GetFMUstate ... fmi3DeserializeFMUState): a state is the
  * model's state (in R) with the layer's time and phase beside it. P: fmi2 or fmi3; I: the instance type;
@@ -270,38 +179,6 @@ static void echo(const char *instance, const char *msg) {
         return st;                                                                                          \
     }
 
-/* The phase and variable checks of an instance, each refusal logged (log_error of the including file). */
-#define RULE_HELPERS(VR)                                                                                    \
-    static int in_phase(Instance *s, const char *fn, enum Phase want) {                                     \
-        if (s->phase == want) return 1;                                                                     \
-        log_error(s, "%s: not allowed in %s (only in %s)", fn, PHASE_NAME[s->phase], PHASE_NAME[want]);    \
-        return 0;                                                                                           \
-    }                                                                                                       \
-    static int refs_allowed(Instance *s, const char *fn, const char *type, const VR vr[], size_t nvr,      \
-                            int set) {                                                                      \
-        char why[512];                                                                                      \
-        for (size_t i = 0; i < nvr; i++) {                                                                  \
-            const char *rule = variable_rule(&s->vars, type, vr[i], set, s->phase, &NAMES, why, sizeof why); \
-            if (rule) {                                                                                     \
-                log_error(s, "%s: %s", fn, rule);                                                           \
-                return 0;                                                                                   \
-            }                                                                                               \
-        }                                                                                                   \
-        return 1;                                                                                           \
-    }                                                                                                       \
-    static int step_allowed(Instance *s, const char *fn, double t, double h) {                              \
-        if (!in_phase(s, fn, STEPPING)) return 0;                                                           \
-        if (!(h > 0.0)) {                                                                                   \
-            log_error(s, "%s: communication step size must be > 0 but was %.17g", fn, h);                 \
-            return 0;                                                                                       \
-        }                                                                                                   \
-        if (!(fabs(t - s->time) <= TIME_RTOL * fmax(1.0, fabs(s->time)))) {                                 \
-            log_error(s, "%s: expected currentCommunicationPoint = %.17g (the FMU's time) but was %.17g",  \
-                      fn, s->time, t);                                                                      \
-            return 0;                                                                                       \
-        }                                                                                                   \
-        return 1;                                                                                           \
-    }
 
 /* fmiXExitInitializationMode, fmiXTerminate and fmiXReset of both versions: the phase changes they make;
  * fmiXFreeInstance: frees the instance, and pythonfmu's interpreter state after the last one (instance_freed). */

@@ -1,8 +1,9 @@
 """The FMUs' variables as a markdown table, read from their model
-descriptions, so that docs/fmu-variables.md cannot drift from what the FMUs
-declare (tests/test_fmus.py compares the two).
+descriptions as a host reads them (fmpy), so that docs/fmu-variables.md
+cannot drift from what the FMUs declare (tests/test_fmus.py compares the
+two; tests/test_native.py that the native FMUs declare the same).
 
-    python -m fmus.variables [DIR_OF_BUILT_FMUS] > docs/fmu-variables.md"""
+    python -m cosim.variables [DIR_OF_BUILT_FMUS] > docs/fmu-variables.md"""
 
 import sys
 import tempfile
@@ -13,9 +14,13 @@ Every variable of the FMI 2.0 FMUs as their model descriptions declare it:
 type (the FMI get/set functions to use: a Boolean is read with fmi2GetBoolean,
 not fmi2GetReal), causality, variability, unit and start value. FMI 3.0 FMUs
 have the same variables (Real as Float64, Integer as Int32), the independent
-variable `time` and the array output `eta_profile` on each solver. Written
-by `python -m fmus.variables > docs/fmu-variables.md`; `tests/test_fmus.py`
-checks that it matches the FMUs.
+variable `time` and the array output `eta_profile` on each solver. The
+native FMUs (`--kind native`: TankMotion, ModalSloshing, ShipRoll in C) have
+exactly these variables, value references included, in both versions: a
+host swaps one kind for the other without changing a connection. Written
+by `python -m cosim.variables > docs/fmu-variables.md`; `tests/test_fmus.py`
+checks that it matches the FMUs, `tests/test_native.py` that the native ones
+declare the same.
 """
 
 
