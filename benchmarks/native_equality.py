@@ -19,7 +19,10 @@ CHAINS = [("lr1", ["run.solvers=['modal']", "run.t_end=20"]),
           ("lr2", ["run.solvers=['modal']", "run.t_end=10"]),
           ("general2d", ["run.solvers=['modal']", "run.t_end=10"]),
           ("antiroll", ["run.t_end=30"]),
-          ("antiroll_sea", ["run.t_end=30"])]
+          ("antiroll_sea", ["run.t_end=30"]),
+          ("lr1 sensors", ["run.solvers=['modal']", "run.t_end=20",
+                           "sensors.pressure=[{name='wall', x=1.175, y=0.01}, {name='bottom', x=0.6, y=0.0}]"]),
+          ("insean", ["run.solvers=['modal']", "run.t_end=10", "run.on_invalid='continue'"])]
 
 
 def main():
@@ -32,7 +35,7 @@ def main():
             native = build_fmus(f"{tmp}/n{fmi}", names, fmi, kind="native")
             for scene_name, sets in CHAINS:
                 for coupling in ("gauss-seidel", "jacobi"):
-                    scene = load_scene(scene_name, sets + [f"run.coupling='{coupling}'"])
+                    scene = load_scene(scene_name.split()[0], sets + [f"run.coupling='{coupling}'"])
                     diff = largest_difference(cosimulate(scene, python), cosimulate(scene, native))
                     worst = max(diff, key=diff.get)
                     row = {"scene": scene_name, "t_end": scene.run.t_end, "coupling": coupling, "fmi": fmi,

@@ -26,20 +26,33 @@ CHAINS = [("lr1", ["run.solvers=['modal']", "run.t_end=20"]),
           ("lr2", ["run.solvers=['modal']", "run.t_end=10"]),
           ("general2d", ["run.solvers=['modal']", "run.t_end=10"]),
           ("antiroll", ["run.t_end=30"]),
-          ("antiroll_sea", ["run.t_end=30"])]
+          ("antiroll_sea", ["run.t_end=30"]),
+          ("lr1 sensors", ["run.solvers=['modal']", "run.t_end=20",
+                           "sensors.pressure=[{name='wall', x=1.175, y=0.01}, {name='bottom', x=0.6, y=0.0}]"]),
+          ("insean", ["run.solvers=['modal']", "run.t_end=10", "run.on_invalid='continue'"])]
 
 
 @pytest.mark.parametrize("fmi", [2, 3])
 @pytest.mark.parametrize("coupling", ["gauss-seidel", "jacobi"])
 @pytest.mark.parametrize("name, sets", CHAINS, ids=[c[0] for c in CHAINS])
 def test_the_native_chain_equals_the_python_chain(fmus, fmus3, native, name, sets, coupling, fmi):
-    scene = load_scene(name, sets + [f"run.coupling='{coupling}'"])
+    scene = load_scene(name.split()[0], sets + [f"run.coupling='{coupling}'"])
     python = cosimulate(scene, fmus if fmi == 2 else fmus3)
     ours = cosimulate(scene, native[fmi])
     diff = largest_difference(python, ours)
     moving = [c for c in diff if np.max(np.abs(python.signal(c))) > 0 and c != "time"]
     assert len(moving) >= 4  # probes or roll, loads: the chain moves
     assert max(diff.values()) <= TOL, {c: d for c, d in diff.items() if d > TOL}
+
+
+def test_the_modal_state_leaves_its_range_at_the_same_step_in_both_kinds(fmus, native):
+    """INSEAN's breaking wave: `valid` falls at the same communication point, and the master stops the solver
+    there with the same line (run.on_invalid = "stop")."""
+    scene = load_scene("insean", ["run.solvers=['modal']", "run.t_end=10"])
+    runs = [cosimulate(scene, kind) for kind in (fmus, native[2])]
+    assert [[(f.solver, f.time, f.reason, f.action) for f in r.flags] for r in runs] == [
+        [(f.solver, f.time, f.reason, f.action) for f in runs[0].flags]] * 2
+    assert runs[0].flags and runs[0].flags[0].time < 10 and len(runs[0].rows) == len(runs[1].rows)
 
 
 @pytest.mark.parametrize("name, sets", [CHAINS[0], CHAINS[3], CHAINS[4]], ids=["lr1", "antiroll", "antiroll_sea"])
