@@ -84,10 +84,11 @@ def case(resolution, threads, repeats):
         "ghosts_fit": fastest(lambda: update_ghosts(
             b.C, b.fluid_before, *b.geometry, s.w0, s.nf, s.mx, s.my, s.flip_x, s.flip_y, s.kappa_mirror, s.F,
             s.FXW, s.FYW, c.density, s.c0), repeats),
-        "renormalization": fastest(lambda: renormalize(*b.args, s.g0, s.F, s.LAM, s.L11, s.L12, s.L21, s.L22),
+        "renormalization": fastest(lambda: renormalize(*b.args, s.g0, s.F, s.LAM, s.L11, s.L12, s.L21, s.L22,
+                                                       not s.mirror),
                                    repeats),
         "equations": fastest(lambda: fluid_rhs(*b.args, s.g0, s.FX, s.FY, c.delta, s.c0, c.alpha, c.density,
-                                               D[4], D[2], D[3], c.shifting, s.LAM), repeats)}
+                                               D[4], D[2], D[3], c.shifting, s.LAM, not s.mirror), repeats)}
     counts = candidates(b.C, b.A[:b.pairs], b.B[:b.pairs], *b.geometry)
     per = dict(zip(("inside", "chord_cut", "widened", "pair_runs"), (n / s.nf for n in counts)))
     terms = per["pair_runs"] * s.nf

@@ -32,14 +32,14 @@ proportion to its approach speed over 0.01 c0 (forces.py): without this, the
 Lobovsky dam break pushed a particle through the end wall at its impact.
   - free slip: the velocity component normal to the wall is reversed
     (both components in a corner), the tangential one kept;
-  - Neumann dp/dn = rho f.n: p_ghost = p_mirror + rho_mirror f.(r_ghost - r_mirror),
-    and the normal component of grad p is rho f.n (used by the density
-    diffusion as the ghost's renormalized gradient, grad rho = grad p/c0^2)."""
+  - Neumann dp/dn = rho f.n: p_ghost = p_mirror + rho_mirror f.(r_ghost - r_mirror).
+The density diffusion leaves the ghosts out (no diffusive flux through a
+wall, sph_core.forces), so a ghost needs no density gradient."""
 
 import numba as nb
 import numpy as np
 
-from sph_core.blocks import BLOCK, FLUID, GX, GY, P, PW, R, U, V, VOL, X, Y, row_run, rows_within
+from sph_core.blocks import BLOCK, FLUID, P, PW, R, U, V, VOL, X, Y, row_run, rows_within
 from sph_core.eos import density
 
 DRY = 0.05            # mirror points with a fluid fraction below 5% are dry
@@ -73,7 +73,7 @@ def _limit(value, lo, hi):
 @nb.njit(**BLOCK)
 def update_ghosts(C, fluid_before, start, x0, y0, hx, hy, ncx, ncy, eps, w0, nf, mx, my, flip_x, flip_y, kappa,
                   F, fxw, fyw, rho0, c0):
-    """Set rows R, P, U, V, GX, GY (grad rho) and PW (pressure weight) of F for
+    """Set rows R, P, U, V and PW (pressure weight) of F for
     the ghosts (indices nf + k) from their mirror points (mx, my), whose
     fluid neighbours are read from the cell blocks (sph_core.blocks: C, the
     count of fluid slots before each slot, the geometry; the state rows
@@ -127,15 +127,13 @@ def update_ghosts(C, fluid_before, start, x0, y0, hx, hy, ncx, ncy, eps, w0, nf,
                 u_lo, u_hi = min(u_lo, Uj[s] if near else np.inf), max(u_hi, Uj[s] if near else -np.inf)
                 v_lo, v_hi = min(v_lo, Vj[s] if near else np.inf), max(v_hi, Vj[s] if near else -np.inf)
         pm = 0.0
-        dpx = 0.0
-        dpy = 0.0
         um = 0.0
         vm = 0.0
         fraction = min(1.0, a00 / kappa[k])
         if fraction > DRY:
             det = _det3(a00, a01, a02, a11, a12, a22)
             if det > MLS_CONDITION * a00 * a11 * a22:
-                pm, dpx, dpy = _solve3(a00, a01, a02, a11, a12, a22, bp0, bp1, bp2, det)
+                pm, _, _ = _solve3(a00, a01, a02, a11, a12, a22, bp0, bp1, bp2, det)
                 um, _, _ = _solve3(a00, a01, a02, a11, a12, a22, bu0, bu1, bu2, det)
                 vm, _, _ = _solve3(a00, a01, a02, a11, a12, a22, bv0, bv1, bv2, det)
             else:
@@ -155,8 +153,6 @@ def update_ghosts(C, fluid_before, start, x0, y0, hx, hy, ncx, ncy, eps, w0, nf,
         F[R, i] = density(F[P, i], rho0, c0)
         F[U, i] = -um if flip_x[k] else um
         F[V, i] = -vm if flip_y[k] else vm
-        F[GX, i] = (rho_m * fx if flip_x[k] else dpx) / (c0 * c0)
-        F[GY, i] = (rho_m * fy if flip_y[k] else dpy) / (c0 * c0)
     return evaluated
 
 

@@ -234,7 +234,7 @@ class SPHSolver:
             self.pairs += update_ghosts(b.C, b.fluid_before, *b.geometry, self.w0, nf, self.mx, self.my, self.flip_x,
                                         self.flip_y, self.kappa_mirror, self.F, self.FXW, self.FYW, c.density, self.c0)
             b.update(self.F, GHOST_ROWS)
-        pairs = renormalize(*b.args, self.g0, self.F, self.LAM, self.L11, self.L12, self.L21, self.L22)
+        pairs = renormalize(*b.args, self.g0, self.F, self.LAM, self.L11, self.L12, self.L21, self.L22, not self.mirror)
         if self.mirror:
             image_gradients(nf, self.ni, self.src, self.FLX, self.FLY, self.FWX, self.FWY, self.R, self.c0,
                             self.GX, self.GY)
@@ -260,7 +260,7 @@ class SPHSolver:
         self._prepare(s)
         self._body_force(s)
         fluid_rhs(*self.blocks.args, self.g0, self.FX, self.FY, c.delta, self.c0, c.alpha, c.density,
-                  d[4], d[2], d[3], c.shifting, self.LAM)
+                  d[4], d[2], d[3], c.shifting, self.LAM, not self.mirror)
         if not self.mirror:
             add_wall_guard(nf, s[0], s[1], c.length, c.height, self.lattice.dx_y, self.c0, d[2], d[3])
         d[0, :] = s[2]

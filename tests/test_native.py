@@ -32,10 +32,15 @@ CHAINS = [("lr1", ["run.solvers=['modal']", "run.t_end=20"]),
           ("insean", ["run.solvers=['modal']", "run.t_end=10", "run.on_invalid='continue'"])]
 
 
-@pytest.mark.parametrize("fmi", [2, 3])
-@pytest.mark.parametrize("coupling", ["gauss-seidel", "jacobi"])
-@pytest.mark.parametrize("name, sets", CHAINS, ids=[c[0] for c in CHAINS])
-def test_the_native_chain_equals_the_python_chain(fmus, fmus3, native, name, sets, coupling, fmi):
+# every scene under FMI 2.0 and Gauss-Seidel; the other coupling and version where they change what is exchanged
+# (benchmarks/native_equality.py runs the whole matrix for docs/fmus.md)
+CASES = ([(c, "gauss-seidel", 2) for c in CHAINS] + [(CHAINS[k], "jacobi", 2) for k in (0, 3, 4)]
+         + [(CHAINS[k], "jacobi", 3) for k in (0, 4)])
+
+
+@pytest.mark.parametrize("chain, coupling, fmi", CASES, ids=[f"{c[0][0]}-{c[1]}-fmi{c[2]}" for c in CASES])
+def test_the_native_chain_equals_the_python_chain(fmus, fmus3, native, chain, coupling, fmi):
+    name, sets = chain
     scene = load_scene(name.split()[0], sets + [f"run.coupling='{coupling}'"])
     python = cosimulate(scene, fmus if fmi == 2 else fmus3)
     ours = cosimulate(scene, native[fmi])

@@ -35,28 +35,54 @@ def block_with_linear_density(n=24, dx=0.01, grad=(3.0, -7.0), rho0=1000.0):
     return x, y, rho, np.full(x.size, dx * dx)
 
 
-def neighbour_sums(x, y, rho, vol, eps, u=None, v=None, p=None):
-    """The cell blocks of a free block of fluid particles (no walls) with the
-    renormalization done: (blocks, fields F, its outputs GX .. L22)."""
+def neighbour_sums(x, y, rho, vol, eps, u=None, v=None, p=None, walls=0, ghosts=False):
+    """The cell blocks of a free block of particles, the last `walls` of them
+    wall particles (fixed ghosts, or mirror images), with the renormalization
+    done: (blocks, its outputs GX .. L22)."""
     n = x.size
     F = np.zeros((bl.FIELDS, n))
     F[bl.X], F[bl.Y], F[bl.R], F[bl.VOL], F[bl.PW], F[bl.FLUID] = x, y, rho, vol, 1.0, 1.0
+    F[bl.FLUID, n - walls:] = 0.0
     for row, field in ((bl.U, u), (bl.V, v), (bl.P, p)):
         F[row] = 0.0 if field is None else field
-    b = bl.CellBlocks(-0.1, -0.1, 0.4, 0.4, eps, n).load(F, n, 0)
+    b = bl.CellBlocks(-0.1, -0.1, 0.4, 0.4, eps, n).load(F, n - walls, walls)
     out = {k: np.zeros(n) for k in ("LAM", "L11", "L12", "L21", "L22")}
-    renormalize(*b.args, gradient_factor(eps), F, out["LAM"], out["L11"], out["L12"], out["L21"], out["L22"])
+    renormalize(*b.args, gradient_factor(eps), F, out["LAM"], out["L11"], out["L12"], out["L21"], out["L22"], ghosts)
     b.update(F, bl.GRADIENT_ROWS)
     out["GX"], out["GY"] = F[bl.GX], F[bl.GY]
     return b, out
 
 
-def block_rhs(b, eps, c0, alpha, delta=0.1):
+def block_rhs(b, eps, c0, alpha, delta=0.1, ghosts=False):
     """drho, du, dv of fluid_rhs on the blocks b (no body force, no tensile control)."""
     n = b.nf
     z, drho, du, dv = np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n)
-    fluid_rhs(*b.args, gradient_factor(eps), z, z, delta, c0, alpha, 1000.0, drho, du, dv, False, z)
+    fluid_rhs(*b.args, gradient_factor(eps), z, z, delta, c0, alpha, 1000.0, drho, du, dv, False, z, ghosts)
     return drho, du, dv
+
+
+@pytest.mark.parametrize("ghosts", [True, False], ids=["fixed ghosts", "mirror images"])
+def test_no_diffusive_flux_crosses_a_wall_of_fixed_ghosts(ghosts):
+    """The block's bottom rows as wall particles whose density is off the linear
+    field by 1 kg/m^3 (a ghost's smoothed MLS value): as fixed ghosts they change
+    neither the fluid's density gradient nor its diffusion (no flux through the
+    wall, sph_core.forces), as mirror images both (their density is their
+    source's, and kept)."""
+    x, y, rho, vol = block_with_linear_density()
+    order = np.argsort(y >= 0.03)  # the particles below y = 0.03 last: the walls
+    x, y, rho = x[order][::-1].copy(), y[order][::-1].copy(), rho[order][::-1].copy()
+    walls = int(np.sum(y < 0.03))
+    drho_wall = rho.copy()
+    drho_wall[-walls:] += 1.0
+    runs = []
+    for field in (rho, drho_wall):
+        b, o = neighbour_sums(x, y, field, vol, 0.02, walls=walls, ghosts=ghosts)
+        runs.append((o["GX"][:-walls].copy(), o["GY"][:-walls].copy(), block_rhs(b, 0.02, 20.0, 0.0, ghosts=ghosts)[0]))
+    changed = [np.max(np.abs(a - b)) for a, b in zip(*runs)]
+    if ghosts:
+        assert changed == [0.0, 0.0, 0.0]
+    else:
+        assert min(changed) > 0.0
 
 
 def test_renormalized_gradient_is_exact_for_a_linear_field():
