@@ -7,14 +7,14 @@ scene, so that a host gets the same checks and messages as the CLI."""
 from pathlib import Path
 
 from scene import Scene
-from scene.model import SENSOR_SLOTS, SeaSpec
+from scene.model import FMU_PROBES, SENSOR_SLOTS, SeaSpec
 
 KINEMATICS = (
     "sway", "sway_vel", "sway_acc",
     "heave", "heave_vel", "heave_acc",
     "roll", "roll_rate", "roll_acc",
 )
-PROBE_OUTPUTS = {"eta_095": 0.95, "eta_099": 0.99, "eta_100": 1.0}
+PROBE_OUTPUTS = {f"eta_{round(100 * x):03d}": x for x in FMU_PROBES}  # eta_095, eta_099, eta_100
 LOAD_OUTPUTS = ("force_x", "force_y", "moment", "ship_moment")  # ship_moment: fmus.adapter.publish_loads
 SENSOR_OUTPUTS = tuple(f"p_{k}" for k in range(1, SENSOR_SLOTS + 1))  # [Pa] at the pressure sensors
 SENSOR_PEAKS = tuple(f"p_{k}_peak" for k in range(1, SENSOR_SLOTS + 1))  # [Pa] largest over the step (SPH)

@@ -16,6 +16,7 @@ WALLS = ("ghosts", "mirror")  # SPH wall treatments (sph_core.boundary, sph_core
 COUPLINGS = ("gauss-seidel", "jacobi")
 INPUTS = ("hold", "linear")  # inputs over a communication step: held (1st order) or linear in time (2nd)
 FMI_VERSIONS = (2, 3)  # FMI 2.0 (pythonfmu) or 3.0 (pythonfmu3) FMUs
+FMU_PROBES = (0.95, 0.99, 1.0)  # x/L of the FMUs' probe outputs eta_095, eta_099, eta_100 (fmus.parameters)
 FMU_KINDS = ("auto", "python", "native")  # run.fmu_kind: auto is python under fmpy (slosh run), native for C++ hosts
 ON_INVALID = ("stop", "mask", "continue")  # what the master does when a solver's `valid` goes false
 SUMS = ("auto", "direct", "fft")  # quadratic sums of the modal system (modal_core.rhs.sums_work)

@@ -10,7 +10,7 @@ from importlib import resources
 from pathlib import Path
 
 from scene.fields import Section, SceneError
-from scene.model import (BUILTIN, COUPLINGS, FMU_KINDS, G, INPUTS, LARGEST_OF_1000, ON_INVALID, SEAS, SENSOR_SLOTS,
+from scene.model import (BUILTIN, COUPLINGS, FMU_KINDS, FMU_PROBES, G, INPUTS, LARGEST_OF_1000, ON_INVALID, SEAS, SENSOR_SLOTS,
                          SHIP_COUPLINGS, SOLVERS, SUMS, WALLS, Dof, Fluid, ModalSpec, MotionSpec, PressureSensor,
                          RunSpec, Scene, SeaSpec, ShipSpec, SphSpec, Tank, first_natural_frequency)
 
@@ -263,10 +263,14 @@ def scene_from_dict(raw: dict, base_dir=".") -> Scene:
     modal = modal_from_dict(top.sub("modal") or Section({}, "modal"))
     sph = sph_from_dict(top.sub("sph") or Section({}, "sph"), tank, fluid)
     pr = top.sub("probes") or Section({}, "probes")
-    probes = pr.get("x_over_L", [0.95, 0.99, 1.0])
+    probes = pr.get("x_over_L", list(FMU_PROBES))
     if (not isinstance(probes, list) or not probes or
             not all(isinstance(p, (int, float)) and not isinstance(p, bool) and 0.0 <= p <= 1.0 for p in probes)):
         raise SceneError("probes.x_over_L", f"must be a non-empty list of numbers in [0, 1], got {probes!r}")
+    if tuple(float(p) for p in probes) != FMU_PROBES:  # the FMUs compute these probes and no others
+        raise SceneError("probes.x_over_L", f"= {probes!r}: the FMUs' probe outputs (eta_095, eta_099, eta_100) "
+                         f"sit at x/L = 0.95, 0.99 and 1 and no other probe is computed; allowed "
+                         f"{list(FMU_PROBES)} (or leave [probes] out)")
     pr.finish()
     sensors, impact_threshold, impact_separation = sensors_from_dict(top.sub("sensors") or Section({}, "sensors"),
                                                                      tank)

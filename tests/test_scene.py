@@ -72,6 +72,7 @@ BAD = [
     (["sph.walls='dummy'"], "sph.walls", "ghosts"),
     (["sph.shifting=1"], "sph.shifting", "true or false"),
     (["probes.x_over_L=[1.5]"], "probes.x_over_L", "[0, 1]"),
+    (["probes.x_over_L=[0.05]"], "probes.x_over_L", "no other probe is computed"),
     (["sensors.pressure=[{name='w', x=1.2, y=0.01}]"], "sensors.pressure[0].x", "[0, tank.length = 1.175] m"),
     (["sensors.pressure=[{name='w', x=1.0, y=-0.01}]"], "sensors.pressure[0].y", "[0, tank.height = 0.3] m"),
     (["sensors.pressure=[{name='a b', x=1.0, y=0.0}]"], "sensors.pressure[0].name", "letters, digits and _"),
