@@ -90,6 +90,7 @@ SHIP_PARAMETERS = (
     INPUT_PARAMETER,
 ) + _RAMP
 DEFAULT_SCENE = "lr1"  # the FMUs' start values and default experiment: `slosh run lr1`
+DEFAULT_SHIP_SCENE = "antiroll"  # ShipRoll's start values: the anti-roll tank's model ship (docs/ship.md)
 
 
 # units of the inputs and outputs (FMI UnitDefinitions; "" : dimensionless)
@@ -236,24 +237,16 @@ def roll_ship(p: dict):
 def default_values() -> dict:
     """Start values of every FMU parameter: those the master sets for the
     default scene under Jacobi coupling, the order of fixed-step hosts (fmpy's
-    SSP runner, libcosim, ecos)."""
+    SSP runner, libcosim, ecos); ShipRoll's those of the built-in ship
+    (DEFAULT_SHIP_SCENE: a ship that makes sense on its own), but for the ramp,
+    which every FMU shares with the default scene."""
     from scene import load_scene
 
     scene = load_scene(DEFAULT_SCENE)
-    return {**motion_values(scene), **modal_values(scene), **sph_values(scene), **default_ship(scene.omega_r),
+    ship = {k: v for k, v in ship_values(load_scene(DEFAULT_SHIP_SCENE)).items()
+            if k not in ("ramp_start", "ramp_duration", "input_mode")}
+    return {**motion_values(scene), **modal_values(scene), **sph_values(scene), **ship,
             "input_mode": "extrapolate"}  # right in a host that steps every FMU from the last outputs (Jacobi)
-
-
-def default_ship(omega_n: float) -> dict:
-    """ShipRoll's start values (no built-in scene has a ship yet, issue 12): a
-    model ship of 1 kg m^2 with natural roll frequency omega_n [rad/s] (the
-    default scene's first sloshing frequency), 5% of critical damping, and a
-    wave moment of 0.05 N m at omega_n."""
-    return {"roll_inertia": 1.0, "roll_damping": 2 * 0.05 * omega_n, "roll_stiffness": omega_n**2,
-            "liquid_inertia": 0.0, "wave_kind": "harmonic", "wave_amplitude": 0.05, "wave_omega": omega_n,
-            "wave_phase": 0.0, "wave_peak_enhancement": SeaSpec.peak_enhancement, "wave_seed": SeaSpec.seed,
-            "wave_components": SeaSpec.components, "wave_table": ""}
-
 
 
 def default_experiment():

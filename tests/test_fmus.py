@@ -233,3 +233,17 @@ def test_a_host_of_its_own_couples_the_fmus_as_slosh_run_does(fmus, tmp_path):
     with open(tmp_path / "run" / "signals.csv") as f:
         rows = list(csv.DictReader(f))
     assert eta == [float(r["modal.eta_100"]) for r in rows[1:]] and max(eta) > 0.0
+
+
+def test_shiproll_starts_as_the_antiroll_ship(fmus):
+    """ShipRoll's start values are the built-in anti-roll ship's (I = 200 kg m^2 and its tuned stiffness,
+    damping and wave), a ship that makes sense on its own, not a 1 kg m^2 placeholder (issue 47)."""
+    from fmpy import read_model_description
+
+    from fmus.parameters import ship_values
+
+    starts = {v.name: v.start for v in read_model_description(str(fmus["ShipRoll"])).modelVariables}
+    want = ship_values(load_scene("antiroll"))
+    for name in ("roll_inertia", "roll_damping", "roll_stiffness", "liquid_inertia", "wave_amplitude", "wave_omega"):
+        assert float(starts[name]) == pytest.approx(want[name], rel=1e-12), name
+    assert float(starts["roll_inertia"]) == 200.0
