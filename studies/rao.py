@@ -431,19 +431,29 @@ class SweepLocked(ValueError):
 def lock_folder(folder: Path) -> int:
     """An exclusive lock on folder/rao.lock for this process (flock: released
     when the process ends, however it ends), with the holder written in it.
-    Returns the descriptor to keep open; SweepLocked names the holder."""
+    Returns the descriptor to keep open; SweepLocked names the holder. The
+    holder removes the file when it is done (unlock_folder): a lock taken on a
+    file that was removed meanwhile is taken again on the new one."""
     import fcntl
     import sys
 
     folder.mkdir(parents=True, exist_ok=True)
-    fd = os.open(folder / "rao.lock", os.O_RDWR | os.O_CREAT, 0o644)
-    try:
-        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-    except BlockingIOError:
-        holder = (os.pread(fd, 1000, 0).decode(errors="replace").strip().splitlines() or ["another process"])[0]
-        os.close(fd)
-        raise SweepLocked(f"--out: {folder} is being written by {holder}; wait for it to end, or run this part "
-                          f"into another --out and join the folders with slosh rao-merge") from None
+    path = folder / "rao.lock"
+    while True:
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = (os.pread(fd, 1000, 0).decode(errors="replace").strip().splitlines() or ["another process"])[0]
+            os.close(fd)
+            raise SweepLocked(f"--out: {folder} is being written by {holder}; wait for it to end, or run this part "
+                              f"into another --out and join the folders with slosh rao-merge") from None
+        try:
+            if os.stat(path).st_ino == os.fstat(fd).st_ino:
+                break
+        except FileNotFoundError:
+            pass
+        os.close(fd)  # the holder before removed the file between our open and our lock
     os.ftruncate(fd, 0)
     os.pwrite(fd, (f"pid {os.getpid()} on {socket.gethostname()} since "
                    f"{time.strftime('%Y-%m-%d %H:%M:%S')} ({' '.join(sys.argv[:1] + sys.argv[1:8])})\n").encode(), 0)
@@ -470,6 +480,7 @@ class SweepFolder:
 
     def close(self) -> None:
         if self._lock is not None:
+            (self.dir / "rao.lock").unlink(missing_ok=True)  # while still held: no lock file left behind
             os.close(self._lock)  # releases the flock
             self._lock = None
 

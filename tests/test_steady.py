@@ -110,6 +110,7 @@ def test_a_second_writer_of_a_sweep_folder_is_refused_with_the_holder(tmp_path):
         with pytest.raises(SweepLocked, match=r"is being written by pid \d+ on "):
             SweepFolder(tmp_path, {"a": 1})
     SweepFolder(tmp_path, {"a": 1}).close()  # released with the first
+    assert not (tmp_path / "rao.lock").exists()  # a finished sweep leaves no lock file (issue 47)
 
 
 def test_a_sweep_split_by_branch_merges_into_the_whole(tmp_path):
@@ -123,6 +124,7 @@ def test_a_sweep_split_by_branch_merges_into_the_whole(tmp_path):
     sweep(scene, r, "both", tmp_path / "joined", scheduler="serial", should_stop=lambda: pytest.fail("recomputed"))
     sweep(scene, r, "both", tmp_path / "whole", scheduler="serial")
     assert (tmp_path / "joined" / "rao.csv").read_bytes() == (tmp_path / "whole" / "rao.csv").read_bytes()
+    assert not [p for p in tmp_path.rglob("rao.lock")]
     other = load_scene("lr1", ["output.plots=false", "fluid.depth=0.05"])
     sweep(other, r, "up", tmp_path / "other", scheduler="serial")
     with pytest.raises(ValueError, match="holds another sweep .* fluid.depth"):
