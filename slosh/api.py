@@ -115,13 +115,18 @@ def _records(columns, values) -> np.ndarray:
     return rec
 
 
+def _as_scene(value):
+    """A Scene as given, or the scene of a built-in name or TOML path (what `scene` returns)."""
+    return scene(value) if isinstance(value, (str, Path)) else value
+
+
 def run(scene, solvers=None, t_end=None, out=None, resume=False, should_stop=None) -> Run:
     """Co-simulate a scene through its FMUs (what ``slosh run`` does).
 
     Parameters
     ----------
-    scene : scene.Scene
-        from `scene`.
+    scene : scene.Scene, or str
+        from `scene`, or a built-in name or a TOML path (then `scene(it)`).
     solvers : list of str, optional
         ``["modal"]``, ``["sph"]``, ``["modal", "sph"]`` (or ``[]``: a ship
         alone); default the scene's ``run.solvers``.
@@ -139,7 +144,7 @@ def run(scene, solvers=None, t_end=None, out=None, resume=False, should_stop=Non
     from cosim.pipeline import run_scene
     from scene.parse import with_run
 
-    scene = with_run(scene, solvers, t_end)
+    scene = with_run(_as_scene(scene), solvers, t_end)
     if resume and out is None:
         raise ValueError("resume: needs the out folder of the interrupted run")
     res = run_scene(scene, out, resume=resume, should_stop=should_stop)
@@ -179,6 +184,7 @@ def rao(scene, omega_ratio, direction="up", solver="modal", periods=300, window=
     """
     from studies.rao import check_settings, default_tol, parse_range, start_of, sweep
 
+    scene = _as_scene(scene)
     tol = default_tol(solver) if tol is None else tol
     check_settings(periods, window, tol, workers)
     ratios = parse_range(omega_ratio) if isinstance(omega_ratio, str) else np.asarray(omega_ratio, dtype=float)
@@ -216,6 +222,7 @@ def osp(scene, out, run=False) -> dict:
     from fmus.build import fmu_kind
     from fmus.parameters import PROBE_OUTPUTS
 
+    scene = _as_scene(scene)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     fmus = build(out / "fmus", sorted({fmu for _, fmu, _ in instances(scene)}),
@@ -240,6 +247,7 @@ def ssp(scene, path) -> Path:
     from fmus.build import build_fmus as build
     from fmus.build import fmu_kind
 
+    scene = _as_scene(scene)
     with tempfile.TemporaryDirectory(prefix="slosh_ssp_") as tmp:
         return write_ssp(scene, Path(path), build(tmp, [fmu for _, fmu, _ in instances(scene)],
                                                   kind=fmu_kind(scene.run.fmu_kind, "ecos")))

@@ -637,7 +637,8 @@ def sweep(scene, ratios, direction="up", out_dir=".", n_periods=300, window=5, s
     which starts over."""
     scene = ship_sweep_scene(scene, solver) if scene.ship is not None else scene
     if solver not in SOLVERS and scene.ship is None:
-        raise ValueError(f"--solver must be one of {list(SOLVERS)}, got {solver!r}")
+        raise ValueError(f"--solver must be one of {list(SOLVERS)} (or 'none', the ship alone, for a scene with "
+                         f"[ship]), got {solver!r}")
     if scene.ship is None and (scene.motion.sway is None or scene.motion.table is not None):
         raise ValueError("slosh rao sweeps the sway frequency: the scene needs [motion.sway] (or [ship])")
     if scene.ship is not None and scene.ship.sea is not None:

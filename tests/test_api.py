@@ -95,3 +95,14 @@ def test_the_host_files_as_data(tmp_path):
     path = slosh.ssp(sc, tmp_path / "lr1.ssp")
     with zipfile.ZipFile(path) as z:
         assert "SystemStructure.ssd" in z.namelist()
+
+
+def test_a_scene_name_works_where_a_scene_does():
+    """slosh.run and slosh.rao take a built-in name (or a TOML path) as slosh.scene would (issue 47), and a bad
+    solver's message lists 'none' too."""
+    r = slosh.run("lr1", solvers=["modal"], t_end=0.2)
+    assert r.scene.name == "lr1" and r.signals["modal.eta_100"].size == 21
+    rows = slosh.rao("lr1", "0.9:0.9:0.1", periods=20)
+    assert rows.size == 1
+    with pytest.raises(ValueError, match="'none'"):
+        slosh.rao("lr1", "0.9:0.9:0.1", solver="fem")
