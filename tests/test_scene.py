@@ -146,3 +146,23 @@ def test_sph_sound_speed_is_raised_where_the_scene_has_bores_or_a_block():
     for amplitude, factor in ((1.0, 1), (4.0, 2.5)):
         ship = load_scene("antiroll", [f"ship.wave_moment.amplitude={amplitude}", "run.t_end=60.0"])
         assert sound_speed(ship)[0] == pytest.approx(factor * paper(ship, 0.06), rel=1e-15)
+
+
+def test_the_docs_name_every_built_in_scene_and_their_toml_parses():
+    """The README's scene list is scene.model.BUILTIN, and every ```toml block of the README and docs/ is TOML
+    (issue 47)."""
+    import re
+    import tomllib
+    from pathlib import Path
+
+    from scene.model import BUILTIN
+
+    root = Path(__file__).parent.parent
+    readme = (root / "README.md").read_text()
+    listed = re.search(r"SCENE is a built-in name \(([^)]*)\)", readme).group(1)
+    assert re.findall(r"`(\w+)`", listed) == list(BUILTIN)
+    blocks = [b for f in [root / "README.md", *sorted((root / "docs").glob("*.md"))]
+              for b in re.findall(r"```toml\n(.*?)```", f.read_text(), re.S)]
+    assert len(blocks) >= 2
+    for block in blocks:
+        tomllib.loads(block)
