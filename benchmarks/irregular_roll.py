@@ -3,7 +3,7 @@ JONSWAP wave moment, significant amplitude 1 N m, gamma 3.3, seed 1) at
 peak frequencies omega_p / sqrt(c/I) in --ratios, the ship alone and with
 the modal tank over --t-end; and at --sph-ratio the SPH tank (h/dx =
 --resolution) beside the modal tank and the ship alone over --sph-t-end.
-Reports the significant roll 4 std(roll) after the ramp (comparison.json's
+Reports the significant roll amplitude 2 std(roll) after the ramp (comparison.json's
 ship.significant_roll_rad), the samples it rests on, and the wall time of
 each run (the FMUs built once, not counted).
 

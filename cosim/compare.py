@@ -116,8 +116,10 @@ def compare_run(scene, result, probes=("eta_095", "eta_099", "eta_100")) -> dict
 
 def _roll(scene, t, roll, omega) -> dict:
     """The ship's roll: its statistics over the run (`roll_rad`) and, after
-    the ramp, the significant roll 4 std(roll) [rad] (as the significant
-    wave height is 4 sqrt(m0)) with the samples it rests on, and the roll's
+    the ramp, the significant roll amplitude 2 std(roll) [rad] (the naval
+    convention, as the sea's significant amplitude is 2 sqrt(m0)), the
+    significant double amplitude 4 std(roll) (as the significant wave height
+    is 4 sqrt(m0)), the samples they rest on, and the roll's
     spectrum S(omega) [rad^2 s/rad] (Welch, segments of 1/8 of the record,
     Hann window: scipy.signal.welch; one-sided, int S d omega = variance)."""
     from scipy.signal import welch
@@ -128,7 +130,8 @@ def _roll(scene, t, roll, omega) -> dict:
     if x.size >= 16:
         dt = float(np.median(np.diff(t)))
         f, s = welch(x - x.mean(), fs=1.0 / dt, nperseg=max(16, x.size // 8))
-        out["significant_roll_rad"] = float(4.0 * np.std(x))
+        out["significant_roll_rad"] = float(2.0 * np.std(x))
+        out["significant_roll_double_amplitude_rad"] = float(4.0 * np.std(x))
         out["significant_roll_samples"] = int(x.size)
         out["roll_spectrum"] = {"omega_rad_s": (2 * np.pi * f).tolist(), "s_rad2_s": (s / (2 * np.pi)).tolist()}
     return out

@@ -79,10 +79,11 @@ def test_the_ship_alone_in_a_jonswap_sea_rolls_as_linear_theory_says():
     r = roll_ship(ship_values(slosh.scene("antiroll_sea", **{"run.solvers": []})))
     a, w, _ = r.components
     h2 = 1.0 / np.abs(r.stiffness - r.inertia * w**2 + 1j * r.damping * w) ** 2
-    exact = 4.0 * np.sqrt(np.sum(a**2 / 2 * h2))
+    exact = 2.0 * np.sqrt(np.sum(a**2 / 2 * h2))  # the significant amplitude 2 sqrt(m0) of the linear roll
     ship = run.comparison["ship"]
     print(f"MEASURED significant roll {ship['significant_roll_rad']:.6f} rad, linear theory {exact:.6f}")
     assert abs(ship["significant_roll_rad"] / exact - 1) < 0.05 and ship["significant_roll_samples"] > 59000
     om, s = (np.array(ship["roll_spectrum"][k]) for k in ("omega_rad_s", "s_rad2_s"))
-    assert abs(np.trapezoid(s, om) / (ship["significant_roll_rad"] / 4) ** 2 - 1) < 0.1
+    assert ship["significant_roll_double_amplitude_rad"] == 2.0 * ship["significant_roll_rad"]
+    assert abs(np.trapezoid(s, om) / (ship["significant_roll_rad"] / 2) ** 2 - 1) < 0.1
     assert abs(om[np.argmax(s)] / scene.ship.natural_frequency - 1) < 0.05
