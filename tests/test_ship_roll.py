@@ -57,7 +57,8 @@ def test_the_ship_alone_rolls_as_a_damped_oscillator(ship_fmu, ratio):
     I, b, c, A = p["roll_inertia"], p["roll_damping"], p["roll_stiffness"], 0.05
     w = ratio * math.sqrt(c / I)
     res = simulate_fmu(str(ship_fmu), stop_time=160.0, output_interval=0.01,
-                       start_values={"wave_omega": w, "wave_amplitude": A, "ramp_duration": 0.0})
+                       start_values={"wave_omega": w, "wave_amplitude": A, "ramp_duration": 0.0,
+                                     "liquid_inertia": 0.0})  # the ship alone
     last = res["time"] >= 160.0 - 5 * 2 * math.pi / w
     amplitude = 0.5 * (res["roll"][last].max() - res["roll"][last].min())
     exact = A / math.hypot(c - I * w**2, b * w)
