@@ -12,10 +12,9 @@ ghosts: its sum runs over the fluid alone, so that no diffusive flux crosses
 a wall (the density's Neumann condition). A ghost's density comes from the
 MLS fit at its mirror point, a smoothed value that differs from the
 particle's own wherever the flow is not hydrostatic; summed with the
-ghosts, the diffusion pulled each particle near a wall towards it, as a
+ghosts, the diffusion would pull each particle near a wall towards it, a
 sink and source of the wave's density (its energy) and of the liquid's
-volume: lr1 at h/dx = 4 and 1.02 lost 57% of its crest over 80 periods
-against the mirror walls (docs/walls.md). Mirror images carry their
+volume (docs/walls.md measures it). Mirror images carry their
 source's density, and their fluxes cancel by symmetry: they stay in the sum."""
 
 import numba as nb
