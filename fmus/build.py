@@ -90,12 +90,12 @@ def fmu_kind(scene_kind: str, host: str) -> str:
     return "python" if host == "fmpy" else "native"
 
 
-def build_fmus(out_dir, names=tuple(MODELS), fmi: int = 2, kind: str = "python") -> dict:
+def build_fmus(out_dir, names=tuple(MODELS), fmi: int = 2, kind: str = "python", targets=("x86_64-linux",)) -> dict:
     """Build the named FMUs into out_dir for FMI 2.0 (pythonfmu) or 3.0
     (pythonfmu3), each carrying its own code (fmus.bundle); return {name: path}.
     kind "native": TankMotion, ModalSloshing and ShipRoll in C (fmus.native,
-    x86_64-linux only here: `slosh build-fmus --kind native` adds the other
-    platforms), SPHSloshing still pythonfmu."""
+    for the platforms `targets`, None: every one zig cc builds here),
+    SPHSloshing still pythonfmu."""
     if fmi not in FMI_VERSIONS:
         raise ValueError(f"fmi: = {fmi!r} is not one of {list(FMI_VERSIONS)}")
     if kind not in ("python", "native"):
@@ -104,7 +104,7 @@ def build_fmus(out_dir, names=tuple(MODELS), fmi: int = 2, kind: str = "python")
         from fmus.native import MODELS as NATIVE, build_native
 
         native = [n for n in names if n in NATIVE]
-        built = build_native(out_dir, native, fmi, targets=["x86_64-linux"]) if native else {}
+        built = build_native(out_dir, native, fmi, targets=targets) if native else {}
         rest = [n for n in names if n not in NATIVE]
         return {**built, **(build_fmus(out_dir, rest, fmi) if rest else {})}
     if fmi == 2:

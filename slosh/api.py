@@ -274,14 +274,7 @@ def build_fmus(out, names=None, fmi=2, kind="python") -> dict:
     from fmus.build import MODELS
     from fmus.build import build_fmus as build
 
-    names = tuple(MODELS) if names is None else tuple(names)
-    if kind != "native":
-        return build(out, names, fmi=fmi, kind=kind)
-    from fmus.native import MODELS as NATIVE, build_native
-
-    native = [n for n in names if n in NATIVE]
-    rest = [n for n in names if n not in NATIVE]
-    return {**(build_native(out, native, fmi) if native else {}), **(build(out, rest, fmi=fmi) if rest else {})}
+    return build(out, tuple(MODELS) if names is None else tuple(names), fmi=fmi, kind=kind, targets=None)
 
 
 def stability(cases="quick", on_outcome=None) -> list:

@@ -7,6 +7,7 @@ binaries of the other platforms export every function of the API."""
 import csv
 import os
 import shutil
+import sys
 import subprocess
 import zipfile
 from pathlib import Path
@@ -20,16 +21,12 @@ from cosim.compare import largest_difference
 from cosim.master import cosimulate
 from scene import load_scene
 
+sys.path.insert(0, str(Path(__file__).parent.parent / "benchmarks"))
+import native_equality  # noqa: E402  (benchmarks/native_equality.py: the scenes compared)
+
 pytestmark = pytest.mark.integration
 TOL = 1e-10  # of each signal's largest value: the same arithmetic in another language (issue 44)
-CHAINS = [("lr1", ["run.solvers=['modal']", "run.t_end=20"]),
-          ("lr2", ["run.solvers=['modal']", "run.t_end=10"]),
-          ("general2d", ["run.solvers=['modal']", "run.t_end=10"]),
-          ("antiroll", ["run.t_end=30"]),
-          ("antiroll_sea", ["run.t_end=30"]),
-          ("lr1 sensors", ["run.solvers=['modal']", "run.t_end=20",
-                           "sensors.pressure=[{name='wall', x=1.175, y=0.01}, {name='bottom', x=0.6, y=0.0}]"]),
-          ("insean", ["run.solvers=['modal']", "run.t_end=10", "run.on_invalid='continue'"])]
+CHAINS = native_equality.CHAINS  # the scenes of docs/fmus.md's table
 
 
 # every scene under FMI 2.0 and Gauss-Seidel; the other coupling and version where they change what is exchanged
