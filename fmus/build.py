@@ -93,20 +93,17 @@ def fmu_kind(scene_kind: str, host: str) -> str:
 def build_fmus(out_dir, names=tuple(MODELS), fmi: int = 2, kind: str = "python", targets=("x86_64-linux",)) -> dict:
     """Build the named FMUs into out_dir for FMI 2.0 (pythonfmu) or 3.0
     (pythonfmu3), each carrying its own code (fmus.bundle); return {name: path}.
-    kind "native": TankMotion, ModalSloshing and ShipRoll in C (fmus.native,
-    for the platforms `targets`, None: every one zig cc builds here),
-    SPHSloshing still pythonfmu."""
+    kind "native": the FMUs in C (fmus.native, for the platforms `targets`,
+    None: every one zig cc builds here; SPHSloshing's C layer runs the SPH in
+    a child Python)."""
     if fmi not in FMI_VERSIONS:
         raise ValueError(f"fmi: = {fmi!r} is not one of {list(FMI_VERSIONS)}")
     if kind not in ("python", "native"):
         raise ValueError(f"kind: = {kind!r} is not one of ['python', 'native']")
     if kind == "native":
-        from fmus.native import MODELS as NATIVE, build_native
+        from fmus.native import build_native
 
-        native = [n for n in names if n in NATIVE]
-        built = build_native(out_dir, native, fmi, targets=targets) if native else {}
-        rest = [n for n in names if n not in NATIVE]
-        return {**built, **(build_fmus(out_dir, rest, fmi) if rest else {})}
+        return build_native(out_dir, names, fmi, targets=targets)
     if fmi == 2:
         from pythonfmu.builder import FmuBuilder
     else:

@@ -270,7 +270,8 @@ def build_fmus(out, names=None, fmi=2, kind="python") -> dict:
     """Build the FMUs into `out` (what ``slosh build-fmus`` does); {name: path}.
     names: some of TankMotion, ModalSloshing, SPHSloshing, ShipRoll (default all); fmi: 2 or 3;
     kind: "python" (pythonfmu), or "native" (TankMotion, ModalSloshing, ShipRoll in C with their sources and
-    the binaries of every platform zig cc builds here, fmus.native; SPHSloshing stays pythonfmu)."""
+    the binaries of every platform zig cc builds here, and SPHSloshing whose C layer runs the SPH in a child
+    Python; fmus.native)."""
     from fmus.build import MODELS
     from fmus.build import build_fmus as build
 

@@ -102,14 +102,15 @@ def cmd_build(args):
     from fmus.build import MODELS
     from slosh.api import build_fmus
 
-    from fmus.native import MODELS as NATIVE
+    NATIVE_KIND = {"SPHSloshing": "native C, the SPH in a child Python"}
 
     out = _out(args, [f"{n}.fmu" for n in MODELS], Path("fmus_out"))
     kinds = ("python", "native") if args.kind == "both" else (args.kind,)
     for kind in kinds:
         folder = out / kind if len(kinds) > 1 else out
         for name, path in build_fmus(folder, fmi=args.fmi or 2, kind=kind).items():
-            print(f"{name}: {path} ({'native C' if kind == 'native' and name in NATIVE else 'pythonfmu'})")
+            what = "pythonfmu" if kind == "python" else NATIVE_KIND.get(name, "native C")
+            print(f"{name}: {path} ({what})")
 
 
 class StopRequest:
@@ -257,13 +258,13 @@ def cmd_ssp(args):
     args = (f"simulate --path {shlex.quote(str(path))} --parameterSet {shlex.quote(scene.name)} "
             f"--stopTime {scene.run.t_end:g} --stepSize {scene.run.comm_step:g}")
     print(f"wrote {path}; run it in ecos with:")
-    if fmu_kind(scene.run.fmu_kind, "ecos") == "native" and "sph" not in scene.run.solvers:
-        try:  # native FMUs only: no Python in the host, only ecos's own libtbb
+    if fmu_kind(scene.run.fmu_kind, "ecos") == "native":
+        try:  # native FMUs: no Python in the host (the SPH runs in a child Python), only ecos's own libtbb
             ecos, lib = shlex.quote(str(ecos_binary())), ecos_library_path()
         except HostEnvError:
             ecos, lib = "ecos", ""
         print(f"  {'LD_LIBRARY_PATH=' + shlex.quote(lib) + ' ' if lib else ''}{ecos} {args}")
-    else:  # pythonfmu FMUs (SPHSloshing is one): the host loads Python
+    else:  # pythonfmu FMUs: the host loads Python
         print(f"  slosh host-env ecos {args}")
 
 
@@ -353,7 +354,7 @@ def build_parser():
         q.add_argument("--t-end", type=float)
         q.add_argument("--out", help=f"folder (default: {out})")
         q.add_argument("--kind", choices=FMU_KINDS,
-                       help="the FMUs: python (pythonfmu) or native (C; SPHSloshing stays Python); default: the "
+                       help="the FMUs: python (pythonfmu) or native (C; the SPH in a child Python); default: the "
                             "scene's run.fmu_kind, auto: python for run, native for osp and ssp")
 
     q = sub.add_parser("show", help="print the resolved scene")
@@ -363,9 +364,9 @@ def build_parser():
     q.add_argument("--out", help="folder (default: fmus_out)")
     q.add_argument("--fmi", type=int, choices=(2, 3), help="FMI version: 2 (default, pythonfmu) or 3 (pythonfmu3)")
     q.add_argument("--kind", choices=("python", "native", "both"), default="python",
-                   help="python (pythonfmu, the default), native (TankMotion, ModalSloshing, ShipRoll in C with their "
-                        "sources, binaries for every platform zig cc builds; SPHSloshing stays Python), or both "
-                        "(into DIR/python and DIR/native)")
+                   help="python (pythonfmu, the default), native (in C with their sources, binaries for every "
+                        "platform zig cc builds; SPHSloshing runs its SPH in a child Python), or both (into "
+                        "DIR/python and DIR/native)")
     q.set_defaults(fn=cmd_build)
     q = sub.add_parser("run", help="co-simulate a scene through the FMUs")
     cosim_args(q, "out/<scene name>")

@@ -171,7 +171,8 @@ def test_a_restored_state_sets_the_time_the_host_may_step_from(modal):
 
 
 @pytest.mark.parametrize("fmi", [2, 3])
-@pytest.mark.parametrize("name", ["TankMotion", "SPHSloshing", "ShipRoll", "native TankMotion", "native ShipRoll"])
+@pytest.mark.parametrize("name", ["TankMotion", "SPHSloshing", "ShipRoll", "native TankMotion", "native ShipRoll",
+                                  "native SPHSloshing"])
 def test_every_fmu_has_the_rules(request, name, fmi):
     kind, _, model = name.rpartition(" ")
     fmus = request.getfixturevalue("native")[fmi] if kind else request.getfixturevalue("fmus" if fmi == 2 else "fmus3")

@@ -230,9 +230,19 @@ def test_the_cross_compiled_binaries_export_every_function(fmi, tmp_path):
         assert set(api_functions(fmi)) <= exported(tmp_path / "x" / lib), lib
 
 
-def test_the_ecos_command_line_runs_the_native_archive_without_host_env(fmus, tmp_path):
+ECOS_CASES = {  # solvers -> (settings, the FMU and its model file, the signals compared)
+    "modal": (["run.t_end=2.0"], ("ModalSloshing", "modal_sloshing.c"),
+              ("modal.eta_100", "modal.force_x", "motion.sway")),
+    "sph": (["run.solvers=['sph']", "sph.resolution=4", "run.t_end=0.5"], ("SPHSloshing", "sph_proxy.c"),
+            ("sph.eta_100", "sph.force_x", "motion.sway")),
+}
+
+
+@pytest.mark.parametrize("solver", ECOS_CASES)
+def test_the_ecos_command_line_runs_the_native_archive_without_host_env(fmus, solver, tmp_path):
     """`slosh ssp` builds native FMUs for ecos (run.fmu_kind auto), and the ecos command line runs them with no
-    libpython, PYTHONHOME or PYTHONPATH (only ecos's own libtbb on LD_LIBRARY_PATH): slosh's Jacobi run."""
+    libpython, PYTHONHOME or PYTHONPATH (only ecos's own libtbb on LD_LIBRARY_PATH): slosh's Jacobi run. The
+    SPH runs in its child Python (fmus/native/sph_proxy.c), which is gone when ecos has exited."""
     from cosim.host_env import HostEnvError, ecos_binary, ecos_library_path
     from cosim.master import jacobi
     from slosh.api import ssp
@@ -241,25 +251,37 @@ def test_the_ecos_command_line_runs_the_native_archive_without_host_env(fmus, tm
         ecos = ecos_binary()
     except HostEnvError as exc:
         pytest.skip(f"no ecos here: {exc}")
-    scene = load_scene("lr1", ["run.t_end=2.0"])
+    sets, (fmu, source), compared = ECOS_CASES[solver]
+    scene = load_scene("lr1", sets)
     archive = ssp(scene, tmp_path / "lr1.ssp")
     with zipfile.ZipFile(archive) as z:
-        with z.open("resources/ModalSloshing.fmu") as f:
+        with z.open(f"resources/{fmu}.fmu") as f:
             inner = zipfile.ZipFile(f)
-            assert "sources/modal_sloshing.c" in inner.namelist()
+            assert f"sources/{source}" in inner.namelist()
     env = {k: v for k, v in os.environ.items() if not k.startswith("PYTHON") and k != "LD_PRELOAD"}
     env.update(TMPDIR=str(tmp_path), LD_LIBRARY_PATH=ecos_library_path())
-    r = subprocess.run([str(ecos), "simulate", "--path", str(archive), "--parameterSet", "lr1", "--stopTime", "2",
+    t_end = f"{scene.run.t_end:g}"
+    r = subprocess.run([str(ecos), "simulate", "--path", str(archive), "--parameterSet", "lr1", "--stopTime", t_end,
                         "--stepSize", "0.01", "-l", "warn"], cwd=tmp_path, capture_output=True, text=True,
                        timeout=300, env=env)
     assert r.returncode == 0, r.stdout[-1000:] + r.stderr[-2000:]
+    left = [d for d in Path("/proc").iterdir() if d.name.isdigit() and str(tmp_path).encode() in _cmdline(d)]
+    assert left == []  # no child Python outlives ecos
     rows = list(csv.reader(open(tmp_path / "lr1.csv"), skipinitialspace=True))
     col = {h.split("[")[0].replace("::", "."): i for i, h in enumerate(rows[0])}
     ref = cosimulate(jacobi(scene), fmus)
-    assert len(rows) - 1 == 200
-    for name in ("modal.eta_100", "modal.force_x", "motion.sway"):
+    n = round(scene.run.t_end / 0.01)
+    assert len(rows) - 1 == n
+    for name in compared:
         got = np.array([float(row[col[name]]) for row in rows[1:]])
-        assert np.abs(got).max() > 0 and np.max(np.abs(got - ref.signal(name)[:200])) <= 5e-7, name  # ecos's "%f"
+        assert np.abs(got).max() > 0 and np.max(np.abs(got - ref.signal(name)[:n])) <= 5e-7, name  # ecos's "%f"
+
+
+def _cmdline(proc: Path) -> bytes:
+    try:
+        return (proc / "cmdline").read_bytes()
+    except OSError:
+        return b""
 
 
 @pytest.mark.parametrize("fmi", [2, 3])

@@ -1,10 +1,12 @@
 """Native FMUs: TankMotion, ModalSloshing and ShipRoll in C (C99), FMI 2.0
-and 3.0 co-simulation, with no Python at run time (docs/fmus.md, "Native
-FMUs").
+and 3.0 co-simulation, with no Python at run time, and SPHSloshing, whose C
+layer runs the SPH in a child Python process beside the host (sph_proxy.c,
+child.c, sph_child.py; docs/fmus.md, "Native FMUs").
 
 Each FMU is one model file of hooks (tank_motion.c, modal_sloshing.c,
-ship_roll.c; model.h) over one shared FMI layer (native_layer.c with
-fmi2_native.c or fmi3_native.c, the calling rules of fmus/strict/fmi_rules.h).
+ship_roll.c, sph_proxy.c; model.h) over one shared FMI layer (native_layer.c
+with fmi2_native.c or fmi3_native.c, the calling rules of
+fmus/strict/fmi_rules.h).
 Its variables are those of the Python FMU of the same name: `build_native`
 builds the Python FMU's model description first and generates the C table
 from it (generate.py), so that a host swaps one kind for the other without
@@ -31,7 +33,10 @@ MODELS = {  # FMU name -> its model file and the shared files it needs besides t
     "TankMotion": ("tank_motion.c", ("motion.c", "motion.h")),
     "ModalSloshing": ("modal_sloshing.c", ()),
     "ShipRoll": ("ship_roll.c", ("motion.c", "motion.h", "jonswap.c", "jonswap.h")),
+    "SPHSloshing": ("sph_proxy.c", ("child.c", "child.h")),
 }
+# The native FMUs that carry the Python FMU's resources (its script and code) and run them in a child Python
+CHILD_SCRIPT = {"SPHSloshing": "sph_child.py"}
 LAYER = ("model.h", "native_layer.c", "native_layer.h")
 FMI_HEADERS = {2: ("fmi2Functions.h", "fmi2FunctionTypes.h", "fmi2TypesPlatform.h"),
                3: ("fmi3Functions.h", "fmi3FunctionTypes.h", "fmi3PlatformTypes.h")}
@@ -152,7 +157,7 @@ def build_native(out_dir, names=tuple(MODELS), fmi: int = 2, targets=None) -> di
         raise NativeBuildError("no C compiler (cc or gcc) for the native FMUs; on Debian: apt install gcc")
     unknown = [n for n in names if n not in MODELS]
     if unknown:
-        raise ValueError(f"no native FMU {unknown[0]!r}; native: {', '.join(MODELS)} (SPHSloshing runs in Python)")
+        raise ValueError(f"no native FMU {unknown[0]!r}; native: {', '.join(MODELS)}")
     if targets is None:
         targets = [t for t in TARGETS if TARGETS[t][0] is None or zig()]
     out = Path(out_dir)
@@ -163,11 +168,24 @@ def build_native(out_dir, names=tuple(MODELS), fmi: int = 2, targets=None) -> di
         for name in names:
             with zipfile.ZipFile(python[name]) as z:
                 md = z.read("modelDescription.xml").decode()
-            result[name] = _build_one(name, fmi, md, targets, Path(tmp) / name, out)
+            result[name] = _build_one(name, fmi, md, targets, Path(tmp) / name, out, python[name])
     return result
 
 
-def _build_one(name, fmi, md, targets, work: Path, out: Path) -> Path:
+def child_resources(name: str, python_fmu: Path) -> dict:
+    """The resources of a native FMU whose model runs in a child Python
+    (CHILD_SCRIPT): archive name -> bytes. Those of the Python FMU (its
+    script, the slosh code, pythonfmu, requirements.txt), the child's driver
+    and python.txt, the Python that built it (the child's Python where
+    SLOSH_PYTHON is not set and that Python exists)."""
+    with zipfile.ZipFile(python_fmu) as z:
+        out = {n: z.read(n) for n in z.namelist() if n.startswith("resources/") and not n.endswith("/")}
+    out[f"resources/{CHILD_SCRIPT[name]}"] = (HERE / CHILD_SCRIPT[name]).read_bytes()
+    out["resources/python.txt"] = (sys.executable + "\n").encode()
+    return out
+
+
+def _build_one(name, fmi, md, targets, work: Path, out: Path, python_fmu: Path) -> Path:
     token = new_token()
     sources = work / "sources"
     write_sources(name, fmi, md, token, sources)
@@ -188,13 +206,17 @@ def _build_one(name, fmi, md, targets, work: Path, out: Path) -> Path:
     fmu = out / f"{name}.fmu"
     part = fmu.with_suffix(".part")
     with zipfile.ZipFile(part, "w", zipfile.ZIP_DEFLATED) as z:
-        z.writestr("modelDescription.xml", native_description(md, fmi, files, token))
+        z.writestr("modelDescription.xml", native_description(md, fmi, files, token, name in CHILD_SCRIPT))
         for f in sorted(sources.iterdir()):
             z.write(f, f"sources/{f.name}")
         if fmi == 3:
             z.writestr("sources/buildDescription.xml", build_description(name, fmi))
         for arc, lib in binaries.items():
             z.write(lib, arc)
-        z.writestr("resources/README.txt", f"{name}: a native slosh FMU (fmus/native); no resources needed.\n")
+        if name in CHILD_SCRIPT:
+            for arc, data in child_resources(name, python_fmu).items():
+                z.writestr(arc, data)
+        else:
+            z.writestr("resources/README.txt", f"{name}: a native slosh FMU (fmus/native); no resources needed.\n")
     part.replace(fmu)
     return fmu

@@ -47,14 +47,19 @@ fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, f
         free_instance(s);
         return NULL;
     }
+    if (!model_instantiate(s)) { /* logged by the model */
+        fmi2FreeInstance(s);
+        return NULL;
+    }
     return s;
 }
 
 void fmi2FreeInstance(fmi2Component c) {
     Instance *s = c;
     if (!s) return;
-    free(s->host);
+    void *host = s->host; /* the model may log while it is freed */
     free_instance(s);
+    free(host);
 }
 
 fmi2Status fmi2SetDebugLogging(fmi2Component c, fmi2Boolean on, size_t n, const fmi2String categories[]) {

@@ -59,6 +59,10 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String name, fmi3String token, fmi3
         fmi3FreeInstance(s);
         return NULL;
     }
+    if (!model_instantiate(s)) { /* logged by the model */
+        fmi3FreeInstance(s);
+        return NULL;
+    }
     return s;
 }
 
@@ -81,8 +85,9 @@ fmi3Instance fmi3InstantiateScheduledExecution(fmi3String name, fmi3String token
 void fmi3FreeInstance(fmi3Instance c) {
     Instance *s = c;
     if (!s) return;
-    free(s->host);
+    void *host = s->host; /* the model may log while it is freed */
     free_instance(s);
+    free(host);
 }
 
 fmi3Status fmi3EnterInitializationMode(fmi3Instance c, fmi3Boolean tolDefined, fmi3Float64 tol, fmi3Float64 start,

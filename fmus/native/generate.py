@@ -101,21 +101,20 @@ def new_token() -> str:
     return str(uuid.uuid4())
 
 
-def native_description(model_description: str, fmi: int, sources: list, token: str) -> str:
+def native_description(model_description: str, fmi: int, sources: list, token: str, child: bool = False) -> str:
     """The native FMU's model description: the Python FMU's variables and
-    structure, its own token and tool, no execution tool, and (FMI 2.0) the
-    list of its C sources."""
+    structure, its own token and tool, and (FMI 2.0) the list of its C
+    sources. needsExecutionTool is true where the model runs in a child
+    Python (child), false otherwise."""
     root = ET.fromstring(model_description)
     root.set("guid" if fmi == 2 else "instantiationToken", token)
     root.set("generationTool", "slosh (native C, fmus/native)")
     root.set("description", root.get("description", "") + " (native C)")
     cs = root.find("CoSimulation")
+    cs.set("needsExecutionTool", "true" if child else "false")
     if fmi == 2:
-        cs.set("needsExecutionTool", "false")
         files = ET.SubElement(cs, "SourceFiles")
         for s in sources:
             ET.SubElement(files, "File", name=s)
-    else:
-        cs.set("needsExecutionTool", "false")
     ET.indent(root)
     return '<?xml version="1.0" encoding="UTF-8"?>\n' + ET.tostring(root, encoding="unicode") + "\n"

@@ -33,7 +33,7 @@ typedef struct {
     double scratch[6][2 * MAX_MODES];
 } Modal;
 
-size_t model_state_size(void) { return sizeof(Modal); }
+PLAIN_MODEL(Modal) /* model.h: its state is the Modal at s->m */
 void model_release(Instance *s) { (void)s; }
 
 /* (F1, F2) at the roll axis: gravity and the translation in tank axes (DESIGN section 3,

@@ -7,10 +7,12 @@
  * table VARIABLES from the Python FMU's model description
  * (model_variables.h, written by fmus/native/generate.py): a model reads
  * s->v.fluid_depth and writes s->v.eta_100. A model's evolving state is plain
- * data of model_state_size() bytes at s->m (copied as it is by the FMU-state
- * functions); what it derives from its parameters and allocates (a motion
- * table, the components of a sea) hangs at s->built and is rebuilt by
- * model_build. */
+ * data of model_state_size() bytes at s->m, which the FMU-state functions
+ * copy as bytes (model_save, model_load; PLAIN_MODEL defines them for plain
+ * data); what it derives from its parameters and allocates (a motion table,
+ * the components of a sea) hangs at s->built and is rebuilt by model_build;
+ * what lives as long as the instance (SPHSloshing's child process) hangs at
+ * s->own (model_instantiate, model_free). */
 
 #ifndef SLOSH_MODEL_H
 #define SLOSH_MODEL_H
@@ -46,6 +48,7 @@ struct Instance {
     Values built_with; /* v when the model was last built (its parameters decide a rebuild of a state) */
     void *m;           /* the model's evolving state: model_state_size() bytes of plain data */
     void *built;       /* the model's data derived from the parameters (model_build, model_release) */
+    void *own;         /* the model's data of the instance's lifetime (model_instantiate, model_free) */
     int is_built;
     enum Phase phase;
     double time, start;
@@ -58,13 +61,39 @@ struct Instance {
 
 /* --- hooks each model defines ----------------------------------------------- */
 size_t model_state_size(void);
+/* At instantiation, after the logger and the resources are set: 0 if refused (logged). */
+int model_instantiate(Instance *s);
+/* At fmiXFreeInstance and fmiXReset (then model_instantiate again): free s->own. */
+void model_free(Instance *s);
+/* The model's evolving state as *size bytes (malloc'd; the caller frees), or NULL (logged). */
+unsigned char *model_save(Instance *s, size_t *size);
+/* The state back from model_save's bytes; 0 if refused (logged). */
+int model_load(Instance *s, const unsigned char *bytes, size_t size);
 /* At exitInitializationMode: check the parameters (each refusal one log line naming the parameter and its
  * range), build, set the outputs; 0 if refused. */
 int model_build(Instance *s);
-/* One communication step from t to t + h: ST_OK, or ST_DISCARD (logged) with the state unchanged. */
+/* One communication step from t to t + h: ST_OK, ST_DISCARD (logged) with the state unchanged, or ST_ERROR
+ * (logged) where the model can no longer step. */
 int model_step(Instance *s, double t, double h);
 /* Free s->built (NULL after). */
 void model_release(Instance *s);
+
+/* The hooks of a model whose state is the plain data T at s->m and that owns nothing beyond its build. */
+#define PLAIN_MODEL(T)                                                                                      \
+    size_t model_state_size(void) { return sizeof(T); }                                                     \
+    int model_instantiate(Instance *s) { return (void)s, 1; }                                               \
+    void model_free(Instance *s) { (void)s; }                                                               \
+    unsigned char *model_save(Instance *s, size_t *size) {                                                  \
+        unsigned char *bytes = malloc(sizeof(T));                                                           \
+        if (bytes) memcpy(bytes, s->m, sizeof(T));                                                          \
+        *size = sizeof(T);                                                                                  \
+        return bytes;                                                                                       \
+    }                                                                                                       \
+    int model_load(Instance *s, const unsigned char *bytes, size_t size) {                                  \
+        if (size != sizeof(T)) return 0;                                                                    \
+        memcpy(s->m, bytes, sizeof(T));                                                                     \
+        return 1;                                                                                           \
+    }
 
 /* --- what the layer offers the models (native_layer.c) --------------------- */
 void log_status(Instance *s, int status, const char *fmt, ...);

@@ -114,18 +114,21 @@ Instance *new_instance(const char *name, const char *type_names[4]) {
 void free_instance(Instance *s) {
     if (!s) return;
     model_release(s);
+    model_free(s);
     free(s->m);
     free(s->vars.v);
     free(s);
 }
 
-void reset_instance(Instance *s) {
+int reset_instance(Instance *s) {
     model_release(s);
+    model_free(s);
     s->is_built = 0;
     memset(s->m, 0, model_state_size());
     set_start_values(&s->v);
     s->phase = INSTANTIATED;
     s->time = s->start = 0.0;
+    return model_instantiate(s);
 }
 
 int build_instance(Instance *s) {
@@ -145,18 +148,27 @@ struct SavedState {
     enum Phase phase;
     double time, start;
     int is_built;
-    unsigned char m[]; /* model_state_size() bytes */
+    size_t n;          /* bytes of the model's state */
+    unsigned char m[]; /* the model's state (model_save) */
 };
 
 SavedState *save_state(Instance *s, SavedState *into) {
-    SavedState *w = into ? into : malloc(sizeof *w + model_state_size());
-    if (!w) return NULL;
+    size_t n = 0;
+    unsigned char *m = model_save(s, &n);
+    SavedState *w = m ? realloc(into, sizeof *w + n) : NULL;
+    if (!w) {
+        if (m) log_error(s, "GetFMUstate: out of memory (%zu bytes)", sizeof *w + n);
+        free(m);
+        return NULL;
+    }
     w->v = s->v;
     w->phase = s->phase;
     w->time = s->time;
     w->start = s->start;
     w->is_built = s->is_built;
-    memcpy(w->m, s->m, model_state_size());
+    w->n = n;
+    memcpy(w->m, m, n);
+    free(m);
     return w;
 }
 
@@ -170,26 +182,28 @@ int restore_state(Instance *s, const SavedState *w) {
     s->phase = w->phase;
     s->time = w->time;
     s->start = w->start;
-    memcpy(s->m, w->m, model_state_size());
-    return 1;
+    return model_load(s, w->m, w->n);
 }
 
-size_t state_bytes(void) { return HEADER + sizeof(SavedState) + model_state_size(); }
+size_t state_bytes(const SavedState *w) { return HEADER + sizeof(SavedState) + w->n; }
 
 void serialize_state(const SavedState *w, unsigned char *bytes) {
     write_header(bytes, w->time, w->phase);
-    memcpy(bytes + HEADER, w, sizeof *w + model_state_size());
+    memcpy(bytes + HEADER, w, sizeof *w + w->n);
 }
 
 SavedState *deserialize_state(Instance *s, const unsigned char *bytes, size_t size, const char *fn) {
     double time;
     enum Phase phase;
-    if (size != state_bytes() || !read_header(bytes, size, &time, &phase)) {
-        log_status(s, ST_ERROR, "%s: not a state serialized by this FMU (%zu bytes, %s takes %zu)", fn, size,
-                   MODEL_NAME, state_bytes());
+    SavedState head;
+    int ok = size >= HEADER + sizeof head && read_header(bytes, size, &time, &phase);
+    if (ok) memcpy(&head, bytes + HEADER, sizeof head);
+    if (!ok || size != HEADER + sizeof head + head.n) {
+        log_status(s, ST_ERROR, "%s: not a state serialized by this FMU (%zu bytes, not one of %s's)", fn, size,
+                   MODEL_NAME);
         return NULL;
     }
-    SavedState *w = malloc(sizeof *w + model_state_size());
-    if (w) memcpy(w, bytes + HEADER, sizeof *w + model_state_size());
+    SavedState *w = malloc(sizeof *w + head.n);
+    if (w) memcpy(w, bytes + HEADER, sizeof *w + head.n);
     return w;
 }

@@ -14,14 +14,14 @@ void *value_at(Instance *s, const VarInfo *info);
 Instance *new_instance(const char *name, const char *type_names[4]);
 void set_resources(Instance *s, const char *location);
 void free_instance(Instance *s);
-void reset_instance(Instance *s);
+int reset_instance(Instance *s);  /* start values, model_free then model_instantiate; 0: refused (logged) */
 int build_instance(Instance *s); /* model_build from the current values; 0: refused (logged) */
 
 /* FMU states: the values, the phase and time, the model's state; serialized behind fmi_rules.h's header. */
 typedef struct SavedState SavedState;
 SavedState *save_state(Instance *s, SavedState *into); /* into: a state to overwrite, or NULL for a new one */
 int restore_state(Instance *s, const SavedState *w);   /* 0: the rebuild of its parameters was refused */
-size_t state_bytes(void);
+size_t state_bytes(const SavedState *w);
 void serialize_state(const SavedState *w, unsigned char *bytes);
 SavedState *deserialize_state(Instance *s, const unsigned char *bytes, size_t size, const char *fn);
 
@@ -43,8 +43,7 @@ SavedState *deserialize_state(Instance *s, const unsigned char *bytes, size_t si
         return P##OK;                                                                                       \
     }                                                                                                       \
     P##Status P##Reset(I c) {                                                                               \
-        reset_instance(c);                                                                                  \
-        return P##OK;                                                                                       \
+        return reset_instance(c) ? P##OK : P##Error;                                                        \
     }
 
 /* The FMU-state functions of both versions (fmi2GetFMUstate ... fmi3DeserializeFMUState) over save_state and
@@ -71,13 +70,16 @@ SavedState *deserialize_state(Instance *s, const unsigned char *bytes, size_t si
         return P##OK;                                                                                       \
     }                                                                                                       \
     P##Status P##Serialized##S##Size(I c, P##S state, size_t *size) {                                       \
-        (void)c, (void)state;                                                                               \
-        *size = state_bytes();                                                                              \
+        if (!state) {                                                                                       \
+            log_error(c, #P "Serialized" #S "Size: no state given");                                        \
+            return P##Error;                                                                                \
+        }                                                                                                   \
+        *size = state_bytes(state);                                                                         \
         return P##OK;                                                                                       \
     }                                                                                                       \
     P##Status P##Serialize##S(I c, P##S state, P##Byte bytes[], size_t size) {                              \
-        if (size < state_bytes()) {                                                                         \
-            log_error(c, #P "Serialize" #S ": %zu bytes given, the state takes %zu", size, state_bytes());  \
+        if (size < state_bytes(state)) {                                                                    \
+            log_error(c, #P "Serialize" #S ": %zu bytes given, the state takes %zu", size, state_bytes(state)); \
             return P##Error;                                                                                \
         }                                                                                                   \
         serialize_state(state, (unsigned char *)bytes);                                                     \

@@ -34,7 +34,7 @@ typedef struct {
     double moment_end;             /* [N m] the tank moment at the step's end when linear */
 } Roll;
 
-size_t model_state_size(void) { return sizeof(Roll); }
+PLAIN_MODEL(Roll) /* model.h: its state is the Roll at s->m */
 
 void model_release(Instance *s) {
     Sea *sea = s->built;

@@ -10,7 +10,7 @@
 
 typedef struct { int unused; } Motionless; /* the kinematics are a function of time: no evolving state */
 
-size_t model_state_size(void) { return sizeof(Motionless); }
+PLAIN_MODEL(Motionless) /* model.h: its state is the Motionless at s->m */
 
 void model_release(Instance *s) {
     if (s->built) motion_table_free(s->built);
