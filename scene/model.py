@@ -103,7 +103,7 @@ class RunSpec:
     on_invalid: str = "stop"          # or "mask", "continue" (cosim/master.py)
     fmi: int = 2                      # FMI version of the FMUs a run builds: 2 or 3 (fmus/build.py)
     inputs: str = "linear"            # "linear" (second order) or "hold" (fmus.adapter.input_values)
-    fmu_kind: str = "auto"            # FMU_KINDS: pythonfmu FMUs, or native C ones (fmus/native; SPH stays Python)
+    fmu_kind: str = "auto"            # FMU_KINDS: pythonfmu FMUs, or native C ones (fmus/native; the SPH in a child Python)
 
 
 @dataclass(frozen=True)
