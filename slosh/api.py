@@ -19,8 +19,8 @@ import numpy as np
 
 from scene import SceneError, load_scene
 
-__all__ = ["SceneError", "scene", "run", "Run", "rao", "rao_merge", "build_fmus", "osp", "ssp", "reproduce",
-           "stability"]
+__all__ = ["SceneError", "scene", "run", "Run", "rao", "rao_merge", "design", "build_fmus", "osp", "ssp",
+           "reproduce", "stability"]
 
 
 def scene(name_or_path, **overrides):
@@ -193,6 +193,37 @@ def rao(scene, omega_ratio, direction="up", solver="modal", periods=300, window=
         rows = sweep(scene, ratios, direction, out if out is not None else tmp, periods, window, solver, tol,
                      scheduler, workers, should_stop=should_stop, force=force, start=start)
     return _rows(rows)
+
+
+def design(scene, depths=None, lengths=None, breadths=None, omega_ratio="0.5:1.5:0.025", seeds=(1, 2, 3), out=None,
+           scheduler="serial", workers=None, force=False) -> list:
+    """Size a ship's anti-roll tank (what ``slosh design`` does; studies.tank_design, docs/ship.md).
+
+    Parameters
+    ----------
+    scene : scene.Scene, or str
+        a scene with [ship] and the modal tank; a harmonic [ship.wave_moment] maps the largest steady roll
+        over the band `omega_ratio`, a JONSWAP one the mean significant roll over `seeds`.
+    depths, lengths, breadths : sequences of float [m], optional
+        the grid (default: the scene's h x 0.5 ... 1.5, L x 0.8 ... 1.2, its breadth); each cell's tank is
+        centred on the roll axis.
+    out : str or Path, optional
+        the map's folder (design.csv, map.png, cells/; a rerun finishes it); None: a temporary folder, removed.
+    scheduler, workers, force
+        as for `rao`.
+
+    Returns
+    -------
+    list of dict, one a cell, with the fields of design.csv (studies.tank_design.COLUMNS): the roll [rad]
+    and the ship alone's, the reduction, the cell's mass ratio and tuning against Den Hartog's, ``valid``.
+    """
+    from studies.tank_design import default_grid, design as run
+
+    scene = _as_scene(scene)
+    grid = default_grid(scene)
+    with tempfile.TemporaryDirectory(prefix="slosh_design_") as tmp:
+        return run(scene, grid[0] if depths is None else depths, grid[1] if lengths is None else lengths,
+                   breadths, omega_ratio, seeds, out if out is not None else tmp, scheduler, workers, force)
 
 
 def rao_merge(out, parts) -> np.ndarray:

@@ -209,6 +209,54 @@ def cmd_rao(args):
         print(f"  {len(bad)} point(s) left the solver's range (valid = 0 in rao.csv)")
 
 
+def _values(text: str, option: str) -> list:
+    """START:STOP:STEP (STOP included on the grid) or a,b,c -> floats [m], for the options of design."""
+    try:
+        if ":" in text:
+            start, stop, step = (float(x) for x in text.split(":"))
+            if not (step > 0 and stop >= start and (stop - start) / step <= 1000):
+                raise ValueError
+            return [round(start + step * k, 10) for k in range(int(math.floor((stop - start) / step + 1e-9)) + 1)]
+        return [float(x) for x in text.split(",")]
+    except ValueError:
+        raise UsageError(f"{option}: = {text!r} is not START:STOP:STEP (STEP > 0, at most 1001 values) nor "
+                         f"a,b,c in m") from None
+
+
+def cmd_design(args):
+    from slosh.api import design
+    from studies.tank_design import best, default_grid, den_hartog, equivalent_tank
+
+    _check_scheduler(args.scheduler)
+    scene = _scene(args)
+    grid = default_grid(scene)
+    depths = grid[0] if args.depths is None else _values(args.depths, "--depths")
+    lengths = grid[1] if args.lengths is None else _values(args.lengths, "--lengths")
+    breadths = None if args.breadths is None else _values(args.breadths, "--breadths")
+    seeds = [int(s) for s in args.seeds.split(",")]
+    out = _out(args, (), outdir.default(scene.name, "-design"))
+    t0 = time.perf_counter()
+    rows = design(scene, depths, lengths, breadths, args.omega_ratio, seeds, out, args.scheduler, args.workers,
+                  args.force)
+    print(f"{len(rows)} cells in {time.perf_counter() - t0:.1f} s; wrote {out / 'design.csv'} and "
+          f"{out / 'map.png'}")
+    if scene.ship is not None and scene.run.solvers:
+        eq = equivalent_tank(scene)
+        f, z = den_hartog(eq.mass_ratio)
+        print(f"  the scene's tank: mass ratio {eq.mass_ratio:.3g}, tuning {eq.tuning:.3g} (Den Hartog {f:.3g}), "
+              f"damping ratio {eq.zeta_1:.3g} (Den Hartog {z:.3g})")
+    b = best(rows)
+    if b is None:
+        print("  no cell stayed in the modal system's range")
+    else:
+        print(f"  best: h = {b['depth_m']:g} m, L = {b['length_m']:g} m, D = {b['breadth_m']:g} m: roll "
+              f"{b['roll_rad']:.4g} rad against {b['roll_alone_rad']:.4g} alone ({100 * b['reduction']:.1f}% "
+              f"less), tuning {b['tuning']:.3g} (Den Hartog {b['den_hartog_tuning']:.3g})")
+    bad = [r for r in rows if int(r["valid"]) != 1]
+    if bad:
+        print(f"  {len(bad)} cell(s) left the modal system's range (valid = 0, crossed on the map)")
+
+
 def cmd_rao_merge(args):
     from slosh.api import rao_merge
 
@@ -414,6 +462,23 @@ def build_parser():
     q.add_argument("--force", action="store_true",
                    help="start over in a folder that holds a sweep of another scene or other settings")
     q.set_defaults(fn=cmd_rao)
+    q = sub.add_parser("design", help="size an anti-roll tank: the ship's roll over fill depth and tank length")
+    scene_args(q)
+    q.add_argument("--depths", metavar="VALUES",
+                   help="fill depths h [m], START:STOP:STEP or a,b,c (default: the scene's h x 0.5, 0.75, 1, 1.25, 1.5)")
+    q.add_argument("--lengths", metavar="VALUES",
+                   help="tank lengths L [m] (default: the scene's L x 0.8, 0.9, 1, 1.1, 1.2); each tank is centred on "
+                        "the roll axis")
+    q.add_argument("--breadths", metavar="VALUES", help="tank breadths D [m] (default: the scene's)")
+    q.add_argument("--omega-ratio", default="0.5:1.5:0.025", metavar="START:STOP:STEP",
+                   help="a harmonic wave moment: the band of omega / sqrt(c/I) whose largest steady roll is mapped")
+    q.add_argument("--seeds", default="1,2,3", help="a JONSWAP sea: the seeds whose significant rolls are averaged")
+    q.add_argument("--scheduler", default="local",
+                   help="'local' (a Dask LocalCluster), 'serial' (this process) or a Dask scheduler address")
+    q.add_argument("--workers", type=int, help="Dask workers of the local cluster (default 2)")
+    q.add_argument("--out", help="folder (default: out/<scene name>-design); a rerun finishes the map in it")
+    q.add_argument("--force", action="store_true", help="start over in a folder that holds another map")
+    q.set_defaults(fn=cmd_design)
     q = sub.add_parser("rao-merge", help="join sweep folders of one sweep (parts run by other processes)")
     q.add_argument("folders", nargs="+", help="sweep folders of the same sweep (same sweep.json)")
     q.add_argument("--out", required=True, help="the folder they are joined into (it may hold points already)")

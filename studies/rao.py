@@ -876,33 +876,13 @@ def _run_dask(todo, finish, scheduler, n_workers, should_stop, checkpoint_of, un
     logging silenced, then _Stopped is raised. under_way(keys) is called
     every 10 s with the keys of the points not finished yet."""
     import logging
-    import signal
 
-    from dask.distributed import Client, LocalCluster, wait
+    from dask.distributed import wait
 
-    cluster = None
-    if scheduler == "local":
-        # inherited by the spawned workers: SIGINT ignored, and Dask's own log at error level only
-        # (a cancelled point is not a warning here)
-        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
-        env = os.environ.get("DASK_LOGGING__DISTRIBUTED")
-        os.environ["DASK_LOGGING__DISTRIBUTED"] = "error"
-        try:
-            # the scheduler's HTTP server on a free local port: with None it takes 8787, and a second sweep on
-            # the machine warned that the port was in use
-            cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True,
-                                   dashboard_address="127.0.0.1:0")
-        finally:
-            signal.signal(signal.SIGINT, previous)
-            if env is None:
-                del os.environ["DASK_LOGGING__DISTRIBUTED"]
-            else:
-                os.environ["DASK_LOGGING__DISTRIBUTED"] = env
-        client = Client(cluster)
-    else:
-        client = Client(scheduler)
+    from studies.cluster import dask_client
+
     stopped = False
-    try:
+    with dask_client(scheduler, n_workers) as client:
         futures = {}
         for chain, previous in todo:
             prev = previous
@@ -926,9 +906,5 @@ def _run_dask(todo, finish, scheduler, n_workers, should_stop, checkpoint_of, un
             for name in ("distributed", "tornado", "asyncio"):
                 logging.getLogger(name).setLevel(logging.CRITICAL + 1)
             client.cancel(list(pending))
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
     if stopped:
         raise _Stopped()
