@@ -138,13 +138,15 @@ def alone_rao(scene, omega) -> np.ndarray:
 
 def linear_roll(scene, ratios, seeds=(1,)) -> float:
     """The linear theory's roll of a scene [rad] (two_dof_rao): for a harmonic wave moment its largest
-    amplitude at the band's ratios; for a JONSWAP sea the significant roll 2 sqrt(sum_j a_j^2 R(w_j)^2 / 2)
+    amplitude over the band of the ratios (4001 frequencies from the first ratio to the last, so that the
+    side peaks of a lightly damped tank are not missed); for a JONSWAP sea the significant roll 2 sqrt(sum_j a_j^2 R(w_j)^2 / 2)
     of each seed's components (motion.wave_moment), averaged over the seeds."""
     from motion.wave_moment import jonswap_components
 
     s = scene.ship
     if s.sea is None:
-        return float(s.wave_moment.amplitude * two_dof_rao(scene, np.asarray(ratios) * s.natural_frequency).max())
+        band = np.linspace(np.min(ratios), np.max(ratios), 4001)
+        return float(s.wave_moment.amplitude * two_dof_rao(scene, band * s.natural_frequency).max())
     out = []
     for seed in seeds:
         a, w, _ = jonswap_components(s.sea.significant_amplitude, s.sea.peak_omega, s.sea.peak_enhancement,
