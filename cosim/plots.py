@@ -95,6 +95,11 @@ def plot_impacts(sensors, title, path):
         ax.grid(alpha=0.3, which="both")
         if ax.has_data():
             ax.legend(fontsize="x-small")
+        else:
+            thresholds = {v["impacts"]["threshold_pa"] for v in per.values() if isinstance(v, dict) and "impacts" in v}
+            ax.text(0.5, 0.5, "no impact peak above the threshold" + (
+                f"\n{min(thresholds):g} Pa" if thresholds else ""), transform=ax.transAxes, ha="center",
+                    va="center", fontsize="small")
     axes[0][0].set_ylabel("P(peak > p)")
     fig.suptitle(title)
     return _save(fig, path)
@@ -166,13 +171,22 @@ def plot_rao(scene, rows, out_path, solver="modal", alone=None) -> Path:
         kinds = draw_rao(ax, rows, "roll_max", 1.0, "ship alone" if solver == "none" else f"ship + {solver} tank")
         if alone:
             kinds |= draw_rao(ax, alone, "roll_max", 1.0, "ship alone", marker="s", ls="--")
+        title, ylabel = ship_rao_labels(scene, solver, bool(alone))
         ax.set_xlabel("omega/sqrt(c/I) [-] (wave moment)")
-        ax.set_ylabel("steady roll amplitude [rad]")
-        tank = "" if solver == "none" else f" with the {solver} tank" + (" and alone" if alone else "")
-        ax.set_title(f"{scene.name}: roll response amplitude operator of the ship{tank}")
+        ax.set_ylabel(ylabel)
+        ax.set_title(title)
     ax.grid(alpha=0.3)
     legend_rao(ax, kinds)
     return _save(fig, Path(out_path))
+
+
+def ship_rao_labels(scene, solver: str, alone: bool) -> tuple:
+    """(title, y label) of a ship's sweep: the steady roll amplitude under the scene's wave moment amplitude
+    (not per unit moment: with a tank the roll is not linear in it)."""
+    amplitude = scene.ship.wave_moment.amplitude
+    tank = "" if solver == "none" else f" with the {solver} tank" + (" and alone" if alone else "")
+    return (f"{scene.name}: steady roll of the ship{tank}, wave moment amplitude {amplitude:g} N m",
+            f"steady roll amplitude [rad] at A = {amplitude:g} N m")
 
 
 def _save(fig, path: Path) -> Path:

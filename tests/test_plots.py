@@ -78,3 +78,24 @@ def test_the_sweep_plot_has_units_and_nothing_clipped(figures, tmp_path):
     assert ax.get_xlabel() == "omega/omega_r [-]" and "[-]" in ax.get_ylabel()
     assert "lr1" in ax.get_title() and "modal" in ax.get_title()
     assert not _outside(fig)
+
+
+def test_a_ship_sweep_plot_says_the_moment_it_was_run_at(figures, tmp_path):
+    """The roll of a ship with a tank is not linear in the wave moment: the plot gives the amplitude it ran at
+    rather than a roll per unit moment."""
+    scene = load_scene("antiroll", ["ship.wave_moment.amplitude=2.5"])
+    rows = [{"omega_ratio": r, "direction": "up", "roll_max": 0.01, "valid": 1, "steady": 1}
+            for r in np.arange(0.8, 1.3, 0.05)]
+    plots.plot_rao(scene, rows, tmp_path / "rao.png", "modal", rows)
+    (_, fig), = figures
+    ax = fig.axes[0]
+    assert ax.get_ylabel() == "steady roll amplitude [rad] at A = 2.5 N m"
+    assert ax.get_title().endswith("wave moment amplitude 2.5 N m") and not _outside(fig)
+
+
+def test_an_impact_panel_without_impacts_says_so(figures, tmp_path):
+    none = {"count": 0, "threshold_pa": 1500.0, "exceedance": [], "generalized_pareto": None}
+    sensors = {"wall": {"x_m": 1.175, "y_m": 0.01, "modal": {"impacts": none}, "sph": {"impacts": none}}}
+    plots.plot_impacts(sensors, "lr1: impact peaks at the sensors", tmp_path / "impacts.png")
+    (_, fig), = figures
+    assert [t.get_text() for t in fig.axes[0].texts] == ["no impact peak above the threshold\n1500 Pa"]
