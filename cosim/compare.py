@@ -101,7 +101,7 @@ def compare_run(scene, result, probes=("eta_095", "eta_099", "eta_100")) -> dict
         report["sensors"] = {p.name: {"x_m": p.x, "y_m": p.y, **{s: _sensor(scene, result, s, p.name)
                                                                   for s in solvers}} for p in scene.sensors}
     if "ship.roll" in result.columns:
-        report["ship"] = _roll(scene, t, result.signal("ship.roll"), omega) if t.size > 1 else {}
+        report["ship"] = _roll(scene, t, result.signal("ship.roll"), omega, (w0, w1)) if t.size > 1 else {}
     if sel.sum() < 2:
         return report
     ts = t[sel]
@@ -114,9 +114,11 @@ def compare_run(scene, result, probes=("eta_095", "eta_099", "eta_100")) -> dict
     return report
 
 
-def _roll(scene, t, roll, omega) -> dict:
-    """The ship's roll: its statistics over the run (`roll_rad`) and, after
-    the ramp, the significant roll amplitude 2 std(roll) [rad] (the naval
+def _roll(scene, t, roll, omega, window) -> dict:
+    """The ship's roll: its statistics over the comparison window (`roll_rad`,
+    the steady part: after the ramp, the second half of the valid run; the
+    window in `roll_window_s`) and, after the ramp (`significant_window_s`),
+    the significant roll amplitude 2 std(roll) [rad] (the naval
     convention, as the sea's significant amplitude is 2 sqrt(m0)), the
     significant double amplitude 4 std(roll) (as the significant wave height
     is 4 sqrt(m0)), the samples they rest on, and the roll's
@@ -124,9 +126,13 @@ def _roll(scene, t, roll, omega) -> dict:
     Hann window: scipy.signal.welch; one-sided, int S d omega = variance)."""
     from scipy.signal import welch
 
-    out = {"roll_rad": signal_stats(t, roll, omega)}
+    inside = (t >= window[0]) & (t <= window[1])
+    out = {"roll_rad": signal_stats(t[inside], roll[inside], omega) if inside.sum() >= 2 else {},
+           "roll_window_s": [float(window[0]), float(window[1])]}
     after = t >= scene.motion.ramp_start + scene.motion.ramp_duration
     x = roll[after]
+    if after.any():
+        out["significant_window_s"] = [float(t[after][0]), float(t[after][-1])]
     if x.size >= 16:
         dt = float(np.median(np.diff(t)))
         f, s = welch(x - x.mean(), fs=1.0 / dt, nperseg=max(16, x.size // 8))

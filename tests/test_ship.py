@@ -291,3 +291,22 @@ def test_an_interrupted_ship_run_resumes_to_the_same_signals(fmus, tmp_path):
     again = cosimulate(scene, fmus, signals_csv=tmp_path / "signals.csv", resume=True)
     assert not first.completed and again.completed and again.resumed_at == pytest.approx(4.37)
     assert (tmp_path / "signals.csv").read_text() == (tmp_path / "whole.csv").read_text()
+
+
+def test_comparison_gives_the_steady_roll_over_its_window(tmp_path):
+    """comparison.json's ship.roll_rad is the roll after the transient (the comparison window, named), not over
+    the whole run: the ship alone in a harmonic moment from rest reaches A / |c - I w^2 + i b w|."""
+    import math
+
+    from cosim.compare import compare_run
+    from cosim.master import cosimulate
+    from fmus.build import build_fmus
+
+    scene = load_scene("antiroll", ["run.solvers=[]", "run.t_end=120", "ship.wave_moment.omega_ratio=0.8"])
+    fmus = build_fmus(tmp_path, ["ShipRoll"])
+    report = compare_run(scene, cosimulate(scene, fmus))["ship"]
+    s, w = scene.ship, scene.ship.wave_moment.omega
+    steady = s.wave_moment.amplitude / abs(s.roll_stiffness - s.roll_inertia * w**2 + 1j * s.roll_damping * w)
+    assert report["roll_window_s"] == [60.0, 120.0] and report["significant_window_s"][0] >= 6.0
+    assert abs(report["roll_rad"]["amplitude"] / steady - 1) < 0.005  # the ship model's bound (tests above)
+    assert math.isclose(report["significant_roll_rad"], 2 * report["roll_rad"]["rms"], rel_tol=0.05)
