@@ -281,7 +281,7 @@ def cosimulate(scene, fmu_paths: dict, signals_csv=None, t_end=None, progress=No
                     next_ckpt += interval
             if stop:
                 result.completed = False
-                result.message = f"interrupted at t = {t:.6g} s; continue with --resume"
+                result.message = "interrupted; continue with --resume"  # the time: that of the last row
                 break
             feed(stepped())  # Jacobi's inputs; under Gauss-Seidel the ship's (the solvers' are set again below)
             row = [t]

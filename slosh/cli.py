@@ -153,10 +153,11 @@ def cmd_run(args):
     with StopRequest() as stop:
         res = run(scene, out=out, resume=args.resume, should_stop=stop.requested)
     r = res.result
+    status = exit_status(r, stop.requested())
     resumed = "" if r.resumed_at is None else f" (resumed at t = {r.resumed_at:.6g} s)"
-    print(f"{scene.name}: {'completed' if r.completed else 'STOPPED'} at t = {r.time[-1]:.6g} s "
-          f"in {time.perf_counter() - t0:.1f} s wall{resumed}")
-    if not r.completed:
+    state = "INTERRUPTED" if status == 130 else "completed" if r.completed else "STOPPED"
+    print(f"{scene.name}: {state} at t = {r.time[-1]:.6g} s in {time.perf_counter() - t0:.1f} s wall{resumed}")
+    if not r.completed and status != 130:
         print(f"  reason: {r.message}")
     for f in r.flags:
         print(f"  {f.solver}: invalid from t = {f.time:.6g} s ({f.action}); compared up to "
@@ -164,7 +165,19 @@ def cmd_run(args):
     for key, path in res.files.items():
         for p in (path if isinstance(path, list) else [path]):
             print(f"  {key}: {p}")
-    return exit_status(r, stop.requested())
+    print(f"  exit status {status}: {exit_meaning(r, status, args)}")
+    return status
+
+
+def exit_meaning(result, status: int, args) -> str:
+    """The last line of a run: what its exit status says."""
+    if status == 130:
+        again = [a for a in args.argv if a != "--resume"] + ["--resume"]
+        return f"interrupted; continue with: slosh {shlex.join(again)}"
+    if status == 0:
+        return "every solver ran to the end"
+    stopped = [f"{f.solver} stopped at t = {f.time:.6g} s" for f in result.flags if f.action == "stopped"]
+    return f"not every solver ran to the end ({'; '.join(stopped) or result.message})"
 
 
 def exit_status(result, interrupted: bool) -> int:

@@ -61,3 +61,16 @@ def test_rao_contract(tmp_path):
     for r in rows:
         assert float(r["eta_100_max"]) > 0 > float(r["eta_100_min"])
     assert (tmp_path / "rao.png").exists()
+
+
+@pytest.mark.integration
+def test_a_run_whose_solver_stopped_says_so_last_and_exits_1(tmp_path, capsys):
+    """INSEAN's modal state leaves its range at 5.35 s: the run stops the solver there, its last line and its
+    exit status say the same; a run that ends whole says so too."""
+    assert main(["run", "insean", "--solvers", "modal", "--t-end", "8", "--set", "output.plots=false",
+                 "--out", str(tmp_path / "a")]) == 1
+    lines = capsys.readouterr().out.strip().splitlines()
+    assert lines[0].startswith("insean: STOPPED at t = 5.35 s")
+    assert lines[-1] == "  exit status 1: not every solver ran to the end (modal stopped at t = 5.35 s)"
+    assert main(["run", "lr1", "--t-end", "1", "--set", "output.plots=false", "--out", str(tmp_path / "b")]) == 0
+    assert capsys.readouterr().out.strip().splitlines()[-1] == "  exit status 0: every solver ran to the end"

@@ -177,7 +177,9 @@ def test_interrupted_run_resumes_to_the_same_result(tmp_path, sig, uninterrupted
         assert p.returncode == -signal.SIGKILL
     else:
         assert p.returncode == 130, log
-        assert "interrupted at t" in log and "--resume" in log
+        said = [line for line in log.splitlines() if "INTERRUPTED" in line or "interrupted" in line]
+        assert said[0].startswith("lr1: INTERRUPTED at t = ") and said[-1].endswith("--resume"), log
+        assert sum(line.count("t = ") for line in said) == 1, said  # one time: the last row's
     assert (out / "checkpoint.npz").exists() and 50 <= kept < 301
     r = _slosh(RUN + ["--out", str(out), "--resume"])
     log = r.communicate(timeout=600)[0]
