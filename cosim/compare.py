@@ -147,7 +147,8 @@ def _sensor(scene, result, solver, name) -> dict:
     """One sensor of one solver over the solver's whole valid part: the
     largest and mean pressure [Pa] at the communication points, the largest
     peak within a step where the solver gives one, the samples counted, and
-    the impacts above scene.impact_threshold (cosim.impacts)."""
+    the impacts above scene.impact_threshold (cosim.impacts; for the modal
+    system, which has no impact pressure, `modelled` false and why)."""
     t = result.time
     sel = t <= valid_end(result, solver) + 1e-9 if result.flag(solver) else np.ones(t.size, dtype=bool)
     p = result.signal(f"{solver}.p_{name}")[sel]
@@ -156,8 +157,15 @@ def _sensor(scene, result, solver, name) -> dict:
     peaks = result.signal(f"{solver}.p_{name}_peak")[sel] if f"{solver}.p_{name}_peak" in result.columns else None
     if peaks is not None and p.size:
         out["peak_in_step_max_pa"] = float(np.max(peaks))
-    out["impacts"] = impact_statistics(t[sel], p, scene.impact_threshold, peaks, scene.impact_separation)
+    if solver == "modal":  # its pressure is hydrostatic under its surface (modal_core.observe.pressures)
+        out["impacts"] = {"modelled": False, "why": NO_MODAL_IMPACTS}
+    else:
+        out["impacts"] = impact_statistics(t[sel], p, scene.impact_threshold, peaks, scene.impact_separation)
     return out
+
+
+NO_MODAL_IMPACTS = ("the modal system's pressure is hydrostatic under its surface: it has no impact pressure, so "
+                    "its impacts are not counted")
 
 
 def _alone(scene, result, solver, probes, omega) -> dict:

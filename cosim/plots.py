@@ -80,8 +80,9 @@ def plot_impacts(sensors, title, path):
 
     fig, axes = plt.subplots(1, len(sensors), figsize=(4.2 * len(sensors), 3.6), squeeze=False)
     for ax, (name, per) in zip(axes[0], sensors.items()):
+        unmodelled = [k for k, v in per.items() if isinstance(v, dict) and v.get("impacts", {}).get("modelled") is False]
         for solver, st in ((k, v["impacts"]) for k, v in per.items() if isinstance(v, dict) and "impacts" in v):
-            if not st["count"]:
+            if solver in unmodelled or not st["count"]:
                 continue
             peak, prob = np.array(st["exceedance"]).T
             line, = ax.semilogy(peak, prob, "o", ms=3, label=f"{solver}: {st['count']} impacts")
@@ -96,10 +97,14 @@ def plot_impacts(sensors, title, path):
         if ax.has_data():
             ax.legend(fontsize="x-small")
         else:
-            thresholds = {v["impacts"]["threshold_pa"] for v in per.values() if isinstance(v, dict) and "impacts" in v}
+            thresholds = {v["impacts"]["threshold_pa"] for k, v in per.items()
+                          if isinstance(v, dict) and "impacts" in v and k not in unmodelled}
             ax.text(0.5, 0.5, "no impact peak above the threshold" + (
                 f"\n{min(thresholds):g} Pa" if thresholds else ""), transform=ax.transAxes, ha="center",
                     va="center", fontsize="small")
+        if unmodelled:
+            ax.text(0.02, 0.02, f"{', '.join(unmodelled)}: no impact pressure (hydrostatic), not counted",
+                    transform=ax.transAxes, fontsize="x-small", va="bottom")
     axes[0][0].set_ylabel("P(peak > p)")
     fig.suptitle(title)
     return _save(fig, path)

@@ -95,7 +95,9 @@ def test_a_ship_sweep_plot_says_the_moment_it_was_run_at(figures, tmp_path):
 
 def test_an_impact_panel_without_impacts_says_so(figures, tmp_path):
     none = {"count": 0, "threshold_pa": 1500.0, "exceedance": [], "generalized_pareto": None}
-    sensors = {"wall": {"x_m": 1.175, "y_m": 0.01, "modal": {"impacts": none}, "sph": {"impacts": none}}}
+    sensors = {"wall": {"x_m": 1.175, "y_m": 0.01, "modal": {"impacts": {"modelled": False, "why": "..."}},
+                        "sph": {"impacts": none}}}
     plots.plot_impacts(sensors, "lr1: impact peaks at the sensors", tmp_path / "impacts.png")
     (_, fig), = figures
-    assert [t.get_text() for t in fig.axes[0].texts] == ["no impact peak above the threshold\n1500 Pa"]
+    assert [t.get_text() for t in fig.axes[0].texts] == [
+        "no impact peak above the threshold\n1500 Pa", "modal: no impact pressure (hydrostatic), not counted"]

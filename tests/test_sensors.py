@@ -75,6 +75,8 @@ def test_sensors_reach_signals_plots_and_the_comparison(tmp_path):
     # still water stays below the default threshold 2 rho g h: no impact, and the record it rests on
     imp = s["sph"]["impacts"]
     assert imp["count"] == 0 and imp["threshold_pa"] == pytest.approx(2 * RHO * G * 0.06) and imp["samples"] == 101
+    # the modal system has no impact pressure: its impacts are not counted, and the report says why
+    assert s["modal"]["impacts"]["modelled"] is False and "hydrostatic" in s["modal"]["impacts"]["why"]
 
 
 def test_impacts_of_triangular_pulses_and_the_fit_of_their_peaks():
