@@ -378,15 +378,16 @@ def plot_map(rows, path: Path, scene) -> Path:
         ax.scatter([r["length_m"] for r in rows], [r["depth_m"] for r in rows], c=grid.ravel(), cmap="viridis")
     bad = [r for r in rows if int(r["valid"]) != 1]
     if bad:
-        ax.plot([r["length_m"] for r in bad], [r["depth_m"] for r in bad], "rx", ms=9, label="modal state out of range")
+        ax.plot([r["length_m"] for r in bad], [r["depth_m"] for r in bad], "rx", ms=9, clip_on=False,
+                label="modal state out of range")
     b = best(rows)
     if b is not None:
-        ax.plot(b["length_m"], b["depth_m"], "w*", ms=16, mec="k",
+        ax.plot(b["length_m"], b["depth_m"], "w*", ms=16, mec="k", clip_on=False,
                 label=f"best: L = {b['length_m']:g} m, h = {b['depth_m']:g} m, {100 * b['reduction']:.1f}% less")
     if "linear_roll_rad" in rows[0]:
         lin = min(rows, key=lambda r: r["linear_roll_rad"])
-        ax.plot(lin["length_m"], lin["depth_m"], "r+", ms=14, mew=2, label="best of the linear theory")
-    ax.plot(scene.tank.length, scene.fluid.depth, "ko", mfc="none", ms=10, label="the scene's tank")
+        ax.plot(lin["length_m"], lin["depth_m"], "r+", ms=14, mew=2, clip_on=False, label="best of the linear theory")
+    ax.plot(scene.tank.length, scene.fluid.depth, "ko", mfc="none", ms=10, clip_on=False, label="the scene's tank")
     what = ("largest steady roll over the band" if scene.ship.sea is None else "mean significant roll over seeds")
     ax.set(xlabel="tank length L [m]", ylabel="fill depth h [m]",
            title=f"{scene.name}: {what}, breadth {D:g} m")
