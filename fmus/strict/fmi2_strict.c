@@ -63,16 +63,18 @@ RULE_HELPERS(fmi2ValueReference) /* strict_common.h: in_phase, refs_allowed, ste
 
 /* pythonfmu's log lines on their way to the host: an error during exitInitializationMode (a parameter the model
  * refused) is remembered, so that the call answers fmi2Error (strict_common.h, TRANSITIONS); pythonfmu logs for
- * a host with logging on only, so it always gets it on and the lines below warning follow the host's choice.
- * pythonfmu hands over the finished text as the format, with no arguments (a model's "5%" included), so it is
- * taken as text, never formatted, and passed on with its '%' doubled (fmi_rules.h's as_format). */
+ * a host with logging on only, so it always gets it on and the lines below warning follow the host's choice. */
 static void relay(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status, fmi2String category,
                   fmi2String message, ...) {
     Instance *s = env;
-    char own[8192];
+    char msg[4096], own[8192];
+    va_list ap;
+    va_start(ap, message);
+    vsnprintf(msg, sizeof msg, message, ap);
+    va_end(ap);
     if (s->in_exit && status >= fmi2Error) s->refused = 1;
     if (s->cb.logger && (s->logging || status >= fmi2Warning)) {
-        as_format(own, sizeof own, message ? message : "");
+        as_format(own, sizeof own, msg);
         s->cb.logger(s->cb.componentEnvironment, name, status, category, own);
     }
 }
