@@ -6,11 +6,11 @@ model's API attribute: fmus.fmi2_api or fmus.fmi3_api).
 pythonfmu turns an exception escaping a callback into fmi2Fatal and drops the
 instance, so every callback that can fail goes through `guarded`: the error
 is logged at fmi2Error and do_step answers False, which the FMI layer returns
-as fmi2Discard. Parameters refused at exitInitializationMode are logged at
-fmi2Error: pythonfmu 0.7 can answer only fmi2OK or fmi2Fatal there, and the
-calling-rule layer in front of it (fmus/strict) turns the logged refusal into
-fmi2Error; the instance keeps refusing every step with the same message until
-exitInitializationMode succeeds. pythonfmu forwards log messages only to a host that turned
+as fmi2Discard. An instance whose parameters were refused at
+exitInitializationMode keeps refusing every step, with the same message.
+exitInitializationMode itself answers fmi2OK: pythonfmu 0.7 can answer only
+fmi2OK or fmi2Fatal there, and libcosim aborts its process on fmi2Fatal
+(measured). pythonfmu forwards log messages only to a host that turned
 logging on, so every error is also written as one line on stderr (the
 host's), unless the host collects the log itself and says so by setting
 SLOSH_FMU_ECHO=0 (cosim.slave does)."""
@@ -274,7 +274,6 @@ def _setup_experiment(slave, start_time, stop_time=None, tolerance=None):
 
 
 def _exit_initialization_mode(slave):
-    slave._refusal = None  # a host may correct a refused parameter and call exitInitializationMode again
     initialize(slave, slave._build)
 
 

@@ -38,20 +38,21 @@ def instance(fmus, name, params):
     ("ModalSloshing", "sensor_count", -1, "[0, 8]"),
 ])
 def test_out_of_range_parameter_set_by_a_host(fmus, fmu, param, value, allowed):
-    """The FMU logs the parameter and its range at fmi2Error and exitInitializationMode answers fmi2Error (the
-    strict layer turns the model's refusal into that status); the host may set the parameter right and call
-    exitInitializationMode again, and the instance then runs."""
+    """The FMU logs the parameter and its range at fmi2Error in
+    exitInitializationMode and refuses every step (fmi2Discard, same message);
+    the host process goes on, and a fresh valid instance runs."""
     scene = load_scene("lr1", SCENE)
-    good = VALUES[fmu](scene)
-    sl = Slave(fmus[fmu], f"{fmu}_{next(_NAMES)}")
-    with pytest.raises(FmuStepRefused) as exc:
-        sl.initialize(0.0, 10.0, {**good, param: value})
-    assert "exitInitializationMode" in str(exc.value) and param in str(exc.value) and allowed in str(exc.value)
-    assert [m for level, m in sl.messages if level == "ERROR" and param in m and allowed in m]
-    sl.set({param: good[param]})
-    sl.fmu.exitInitializationMode()  # fmpy raises on a status above warning
-    sl.step(0.0, 0.01)
+    params = {**VALUES[fmu](scene), param: value}
+    sl = instance(fmus, fmu, params)
+    assert any(level == "ERROR" and param in m and allowed in m for level, m in sl.messages), sl.messages
+    for _ in range(2):
+        with pytest.raises(FmuStepRefused) as exc:
+            sl.step(0.0, 0.01)
+        assert "doStep" in str(exc.value) and param in str(exc.value) and allowed in str(exc.value)
     sl.close()
+    ok = instance(fmus, fmu, VALUES[fmu](scene))
+    ok.step(0.0, 0.01)
+    ok.close()
 
 
 @pytest.mark.parametrize("fmu", ["ModalSloshing", "SPHSloshing"])
@@ -59,8 +60,12 @@ def test_a_sensor_outside_the_tank_set_by_a_host_is_refused(fmus, fmu):
     """A sensor point set by a host gets the scene's check and message,
     named by the FMU parameter."""
     scene = load_scene("lr1", SCENE)
-    with pytest.raises(FmuStepRefused, match=r"sensor_1_x.*\[0, tank.length = 1.175\] m"):
-        instance(fmus, fmu, {**VALUES[fmu](scene), "sensor_count": 1, "sensor_1_x": 2.0})
+    sl = instance(fmus, fmu, {**VALUES[fmu](scene), "sensor_count": 1, "sensor_1_x": 2.0})
+    assert any(level == "ERROR" and "sensor_1_x" in m and "[0, tank.length = 1.175] m" in m
+               for level, m in sl.messages), sl.messages
+    with pytest.raises(FmuStepRefused):
+        sl.step(0.0, 0.01)
+    sl.close()
 
 
 def _driven(fmus, solver, steps=50):
@@ -133,18 +138,3 @@ def test_fillings_outside_the_boussinesq_range_are_warned(fmus, capsys, depth, w
     assert any(level == "WARNING" and words in m for level, m in sl.messages), sl.messages
     sl.step(0.0, 0.01)  # a warning, not a refusal
     sl.close()
-
-
-@pytest.mark.parametrize("fmi", [2, 3])
-def test_simulate_fmu_raises_at_a_bad_parameter_and_logs_it_once(request, fmi):
-    """fmpy's simulate_fmu with modes = 0 raises at exitInitializationMode (not two quiet rows), and its logger
-    gets the model's line once."""
-    from fmpy import simulate_fmu
-    from fmpy.fmi1 import FMICallException
-
-    fmus = request.getfixturevalue("fmus" if fmi == 2 else "fmus3")
-    lines = []
-    with pytest.raises(FMICallException, match=f"fmi{fmi}ExitInitializationMode failed with status 3"):
-        simulate_fmu(str(fmus["ModalSloshing"]), stop_time=0.05, start_values={"modes": 0},
-                     logger=lambda *args: lines.append(str(args)))
-    assert sum("parameter modes: modal.modes: = 0 is out of range" in line for line in lines) == 1, lines

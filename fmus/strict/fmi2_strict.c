@@ -16,9 +16,7 @@ typedef struct {
     fmi2Component real;
     enum Phase phase;
     double time, start;
-    fmi2CallbackFunctions cb;  /* the host's */
-    fmi2CallbackFunctions own; /* what pythonfmu gets: the host's, its logger through relay() */
-    int logging, in_exit, refused; /* the host's loggingOn; in exitInitializationMode; an error logged there */
+    fmi2CallbackFunctions cb;
     char name[128];
     Variables vars;
 } Instance;
@@ -61,24 +59,6 @@ static void log_error(Instance *s, const char *fmt, ...) {
 
 RULE_HELPERS(fmi2ValueReference) /* strict_common.h: in_phase, refs_allowed, step_allowed */
 
-/* pythonfmu's log lines on their way to the host: an error during exitInitializationMode (a parameter the model
- * refused) is remembered, so that the call answers fmi2Error (strict_common.h, TRANSITIONS); pythonfmu logs for
- * a host with logging on only, so it always gets it on and the lines below warning follow the host's choice. */
-static void relay(fmi2ComponentEnvironment env, fmi2String name, fmi2Status status, fmi2String category,
-                  fmi2String message, ...) {
-    Instance *s = env;
-    char msg[4096], own[8192];
-    va_list ap;
-    va_start(ap, message);
-    vsnprintf(msg, sizeof msg, message, ap);
-    va_end(ap);
-    if (s->in_exit && status >= fmi2Error) s->refused = 1;
-    if (s->cb.logger && (s->logging || status >= fmi2Warning)) {
-        as_format(own, sizeof own, msg);
-        s->cb.logger(s->cb.componentEnvironment, name, status, category, own);
-    }
-}
-
 /* --- the functions ---------------------------------------------------------- */
 
 const char *fmi2GetTypesPlatform(void) { return fmi2TypesPlatform; }
@@ -89,16 +69,12 @@ fmi2Component fmi2Instantiate(fmi2String name, fmi2Type type, fmi2String guid, f
     Instance *s = calloc(1, sizeof *s);
     if (!s) return NULL;
     if (cb) s->cb = *cb;
-    s->own = s->cb;
-    s->own.componentEnvironment = s;
-    s->own.logger = relay;
-    s->logging = logging;
     snprintf(s->name, sizeof s->name, "%s", name ? name : "");
     if (!load_real()) {
         log_error(s, "fmi2Instantiate: %s", load_error);
     } else if (!location || !read_variables(&s->vars, location)) {
         log_error(s, "fmi2Instantiate: cannot read slosh_variables.txt in %s", location ? location : "(none)");
-    } else if ((s->real = R.Instantiate(name, type, guid, location, &s->own, visible, fmi2True))) {
+    } else if ((s->real = R.Instantiate(name, type, guid, location, cb, visible, logging))) {
         live_instances++;
         return s;
     }

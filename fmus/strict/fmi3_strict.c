@@ -16,9 +16,8 @@ typedef struct {
     fmi3Instance real;
     enum Phase phase;
     double time, start;
-    fmi3InstanceEnvironment env;   /* the host's */
-    fmi3LogMessageCallback logger; /* the host's; pythonfmu3 gets relay() */
-    int logging, in_exit, refused; /* as fmi2_strict.c's */
+    fmi3InstanceEnvironment env;
+    fmi3LogMessageCallback logger;
     char name[128];
     Variables vars;
 } Instance;
@@ -39,13 +38,6 @@ static void log_error(Instance *s, const char *fmt, ...) {
 
 RULE_HELPERS(fmi3ValueReference) /* strict_common.h: in_phase, refs_allowed, step_allowed */
 
-/* pythonfmu3's log lines on their way to the host (fmi2_strict.c's relay). */
-static void relay(fmi3InstanceEnvironment env, fmi3Status status, fmi3String category, fmi3String message) {
-    Instance *s = env;
-    if (s->in_exit && status >= fmi3Error) s->refused = 1;
-    if (s->logger && (s->logging || status >= fmi3Warning)) s->logger(s->env, status, category, message);
-}
-
 const char *fmi3GetVersion(void) { return fmi3Version; }
 
 fmi3Instance fmi3InstantiateCoSimulation(fmi3String name, fmi3String token, fmi3String resources, fmi3Boolean visible,
@@ -57,15 +49,14 @@ fmi3Instance fmi3InstantiateCoSimulation(fmi3String name, fmi3String token, fmi3
     if (!s) return NULL;
     s->env = env;
     s->logger = logger;
-    s->logging = logging;
     snprintf(s->name, sizeof s->name, "%s", name ? name : "");
     if (!load_real()) {
         log_error(s, "fmi3InstantiateCoSimulation: %s", load_error);
     } else if (!resources || !read_variables(&s->vars, resources)) {
         log_error(s, "fmi3InstantiateCoSimulation: cannot read slosh_variables.txt in %s",
                   resources ? resources : "(none)");
-    } else if ((s->real = R.InstantiateCoSimulation(name, token, resources, visible, fmi3True, eventMode, earlyReturn,
-                                                    required, nRequired, s, relay, update))) { /* update: never called (no early return) */
+    } else if ((s->real = R.InstantiateCoSimulation(name, token, resources, visible, logging, eventMode, earlyReturn,
+                                                    required, nRequired, env, logger, update))) {
         live_instances++;
         return s;
     }

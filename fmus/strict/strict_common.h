@@ -186,10 +186,7 @@ static int read_variables(Variables *out, const char *resources) {
     P##Status P##ExitInitializationMode(I c) {                                                              \
         Instance *s = c;                                                                                    \
         if (!in_phase(s, #P "ExitInitializationMode", INITIALIZATION)) return P##Error;                    \
-        s->in_exit = 1, s->refused = 0;                                                                     \
         P##Status st = R.ExitInitializationMode(s->real);                                                   \
-        s->in_exit = 0;                                                                                     \
-        if (st <= P##Warning && s->refused) st = P##Error; /* the model refused a parameter (logged) */     \
         if (st <= P##Warning) {                                                                             \
             s->phase = STEPPING;                                                                            \
             s->time = s->start;                                                                             \
