@@ -98,13 +98,16 @@ def _modes(scene, modes=None):
 
 def equivalent_tank(scene) -> EquivalentTank:
     """The EquivalentTank of a scene with [ship] and a tank centred on the roll axis."""
-    _, omega, beta, _ = _modes(scene)
-    s = scene.ship
-    inertia = s.roll_inertia + liquid_roll_inertia(**scene.liquid)
+    _, omega, beta, S = _modes(scene)
+    inertia = _primary_inertia(scene)
     heeling = liquid_roll_stiffness(**scene.liquid, g=G)
-    S1 = _modes(scene)[3][0]
-    return EquivalentTank(float(omega[0]), float(beta[0] / (2.0 * omega[0])), float(S1 / omega[0] ** 2),
-                          float(heeling), float(inertia), math.sqrt((s.roll_stiffness - heeling) / inertia))
+    return EquivalentTank(float(omega[0]), float(beta[0] / (2.0 * omega[0])), float(S[0] / omega[0] ** 2),
+                          float(heeling), float(inertia), math.sqrt((scene.ship.roll_stiffness - heeling) / inertia))
+
+
+def _primary_inertia(scene) -> float:
+    """I + I_l [kg m^2]: the ship's roll inertia and its liquid's frozen one (motion.still_liquid)."""
+    return scene.ship.roll_inertia + liquid_roll_inertia(**scene.liquid)
 
 
 def _impedance(scene, omega, dynamic: int):
@@ -115,8 +118,7 @@ def _impedance(scene, omega, dynamic: int):
     _, om, beta, S = _modes(scene)
     resonant = S * om**2 / (om**2 - w**2 + 1j * beta * w)
     tank = np.where(np.arange(S.size) < dynamic, resonant, S).sum(axis=1)
-    inertia = s.roll_inertia + liquid_roll_inertia(**scene.liquid)
-    return s.roll_stiffness - inertia * w[:, 0] ** 2 + 1j * s.roll_damping * w[:, 0] - tank
+    return s.roll_stiffness - _primary_inertia(scene) * w[:, 0] ** 2 + 1j * s.roll_damping * w[:, 0] - tank
 
 
 def linear_rao(scene, omega) -> np.ndarray:

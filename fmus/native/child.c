@@ -194,7 +194,6 @@ static void how_it_ended(Child *c, char *why, size_t nwhy) {
              (unsigned long)c->pid, (unsigned long)code, tail[0] ? tail : "(none)");
 }
 
-long child_pid(const Child *c) { return (long)c->pid; }
 long host_pid(void) { return (long)GetCurrentProcessId(); }
 
 double clock_seconds(void) {
@@ -358,7 +357,6 @@ static void how_it_ended(Child *c, char *why, size_t nwhy) {
              tail[0] ? tail : "(none)");
 }
 
-long child_pid(const Child *c) { return (long)c->pid; }
 long host_pid(void) { return (long)getpid(); }
 
 double clock_seconds(void) {

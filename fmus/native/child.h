@@ -29,7 +29,6 @@ Child *child_start(const char *const argv[], char *why, size_t nwhy);
 /* One frame out (the request; NULL: none) and one frame back (the reply). 0 with why[] if the child is gone
  * (how it ended, its last lines of standard error); the child is then reaped. */
 int child_call(Child *c, const Buffer *request, Buffer *reply, char *why, size_t nwhy);
-long child_pid(const Child *c);
 long host_pid(void);        /* this process's id */
 double clock_seconds(void); /* a monotonic clock [s] */
 /* Close its input (the child exits at end of input), wait up to wait_s seconds, then kill it; reap it and remove
